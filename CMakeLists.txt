@@ -1,0 +1,119 @@
+cmake_minimum_required(VERSION 3.25)
+project(tearcloth VERSION 1.0.0 LANGUAGES C CXX)
+
+# ---------------------------------------------------------------- options
+set(TC_WITH_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO (when nvcc is found), ON or OFF")
+set_property(CACHE TC_WITH_CUDA PROPERTY STRINGS AUTO ON OFF)
+# Players' GPUs (Turing, Ampere, Ada) and Hopper as machine code, plus PTX of
+# the newest so that later cards run it through the driver's compiler.
+set(TC_CUDA_ARCHITECTURES "75-real;86-real;89-real;90" CACHE STRING "CUDA architectures of the CUDA backend")
+option(TC_BUILD_TESTS "Build the test suites" ON)
+option(TC_BUILD_PYTHON "Build the Python module" ON)
+option(TC_BUILD_SAMPLES "Build the sample host and the benchmark" ON)
+set(TC_DEPS_DIR "" CACHE PATH "Optional folder with header-only dependencies (eigen3/, catch2/, stb/, tiny_obj_loader.h) and googletest/ sources")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_CXX_VISIBILITY_PRESET hidden)
+set(CMAKE_CUDA_VISIBILITY_PRESET hidden)
+set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+set(TC_HAVE_CUDA OFF)
+if(NOT TC_WITH_CUDA STREQUAL "OFF")
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    set(CMAKE_CUDA_ARCHITECTURES ${TC_CUDA_ARCHITECTURES})
+    enable_language(CUDA)
+    set(CMAKE_CUDA_STANDARD 17)
+    set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+    set(TC_HAVE_CUDA ON)
+  elseif(TC_WITH_CUDA STREQUAL "ON")
+    message(FATAL_ERROR "TC_WITH_CUDA=ON but no CUDA compiler was found")
+  endif()
+endif()
+message(STATUS "tearcloth: CUDA backend ${TC_HAVE_CUDA} (${TC_CUDA_ARCHITECTURES})")
+
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# ---------------------------------------------------------------- library
+# One set of objects builds both the shared plugin (which exports only the C
+# API) and a static archive that the native tests link to reach internals.
+set(TC_NATIVE_SOURCES
+  native/core/host_mesh.cpp
+  native/remesh/knife.cpp
+  native/backends/backend_cpu.cpp
+  capi/src/api_library.cpp
+  capi/src/api_context.cpp
+  capi/src/api_desc.cpp
+  capi/src/api_cloth.cpp
+  capi/src/api_cut.cpp)
+if(TC_HAVE_CUDA)
+  list(APPEND TC_NATIVE_SOURCES native/backends/backend_cuda.cu)
+else()
+  list(APPEND TC_NATIVE_SOURCES native/backends/backend_none.cpp)
+endif()
+
+add_library(tearcloth_objects OBJECT ${TC_NATIVE_SOURCES})
+target_include_directories(tearcloth_objects PUBLIC
+  ${CMAKE_CURRENT_SOURCE_DIR}/capi/include
+  ${CMAKE_CURRENT_SOURCE_DIR}/native)
+target_compile_definitions(tearcloth_objects PRIVATE TC_BUILDING_LIBRARY)
+target_link_libraries(tearcloth_objects PUBLIC OpenMP::OpenMP_CXX)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  # -ffp-contract=off: no fused multiply-adds, so that the CPU backend does the
+  # same IEEE operations as the GPU (built with --fmad=false) and both give
+  # bit-identical meshes and near-identical trajectories.
+  target_compile_options(tearcloth_objects PRIVATE
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -ffp-contract=off>)
+endif()
+if(TC_HAVE_CUDA)
+  find_package(CUDAToolkit REQUIRED)
+  target_compile_options(tearcloth_objects PRIVATE
+    $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --fmad=false -Xcompiler=-fvisibility=hidden>)
+  target_link_libraries(tearcloth_objects PUBLIC CUDA::cudart_static)
+  target_compile_definitions(tearcloth_objects PUBLIC TC_HAVE_CUDA=1)
+endif()
+
+add_library(tearcloth SHARED $<TARGET_OBJECTS:tearcloth_objects>)
+target_include_directories(tearcloth PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/capi/include>)
+target_link_libraries(tearcloth PRIVATE OpenMP::OpenMP_CXX)
+if(TC_HAVE_CUDA)
+  target_link_libraries(tearcloth PRIVATE CUDA::cudart_static)
+  set_target_properties(tearcloth PROPERTIES CUDA_RUNTIME_LIBRARY Static)
+endif()
+set_target_properties(tearcloth PROPERTIES
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
+  LINKER_LANGUAGE CXX)
+if(UNIX AND NOT APPLE)
+  target_link_options(tearcloth PRIVATE -Wl,--no-undefined)
+endif()
+
+add_library(tearcloth_static STATIC $<TARGET_OBJECTS:tearcloth_objects>)
+target_link_libraries(tearcloth_static PUBLIC tearcloth_objects)
+target_compile_definitions(tearcloth_static INTERFACE TC_STATIC)
+set_target_properties(tearcloth_static PROPERTIES LINKER_LANGUAGE CXX)
+
+install(TARGETS tearcloth LIBRARY DESTINATION lib RUNTIME DESTINATION bin ARCHIVE DESTINATION lib)
+install(FILES capi/include/tearcloth.h DESTINATION include)
+
+# ---------------------------------------------------------------- header-only deps
+find_path(TC_STB_DIR stb_image_write.h PATHS ${TC_DEPS_DIR}/stb /usr/include/stb NO_DEFAULT_PATH)
+find_path(TC_TINYOBJ_DIR tiny_obj_loader.h PATHS ${TC_DEPS_DIR} /usr/include NO_DEFAULT_PATH)
+
+if(TC_BUILD_SAMPLES)
+  add_subdirectory(sample_host)
+  add_subdirectory(bench)
+endif()
+if(TC_BUILD_PYTHON)
+  add_subdirectory(bindings/python)
+endif()
+if(TC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

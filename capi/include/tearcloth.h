@@ -1,0 +1,243 @@
+/*
+ * tearcloth.h - the whole public surface of the tearcloth plugin (C99 and C++).
+ *
+ * Cloth simulation with cutting and tearing by dynamic remeshing, on the GPU
+ * (CUDA) or on a multi-threaded CPU backend that runs the same kernels.
+ *
+ * Conventions
+ * - Every function that can fail returns a tc_status; TC_OK is 0. On failure
+ *   the objects involved are left exactly as they were, and tc_last_error()
+ *   returns a message for the calling thread saying what was wrong.
+ * - Handles are opaque. A handle that is not live (destroyed, or never made)
+ *   is answered with TC_ERROR_INVALID_HANDLE; it is never dereferenced.
+ * - Every struct that crosses the ABI starts with its own size in bytes
+ *   (struct_size). Fill a struct with its *_default() function, which sets
+ *   struct_size, then change fields. A library newer than the host reads only
+ *   the fields the host's struct_size covers and defaults the rest.
+ * - Structs hold only fixed-width integers and floats (no bool, no enum), so
+ *   that C#, Python (ctypes) and others can lay them out.
+ * - Units are SI (metres, kilograms, seconds). Vertex buffers are tightly
+ *   packed: xyz triples, uv pairs, index triples (counter-clockwise fronts).
+ *
+ * Threading rules
+ * - Calls on one context, and on the cloths made from it, must not run at the
+ *   same time on several threads: use a context from one thread at a time
+ *   (it may move between threads). Different contexts are independent and
+ *   may be used concurrently from different threads.
+ * - tc_version, tc_status_string, tc_last_error and the *_default functions
+ *   are safe from any thread at any time. tc_last_error is per thread.
+ * - Handle validation is thread-safe, so destroying a cloth on one thread and
+ *   passing the stale handle on another yields TC_ERROR_INVALID_HANDLE.
+ */
+#ifndef TEARCLOTH_H
+#define TEARCLOTH_H
+
+#include <stdint.h>
+
+#if defined(_WIN32) || defined(__CYGWIN__)
+#  if defined(TC_BUILDING_LIBRARY)
+#    define TC_API __declspec(dllexport)
+#  elif defined(TC_STATIC)
+#    define TC_API
+#  else
+#    define TC_API __declspec(dllimport)
+#  endif
+#elif defined(__GNUC__) || defined(__clang__)
+#  define TC_API __attribute__((visibility("default")))
+#else
+#  define TC_API
+#endif
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TC_VERSION_MAJOR 1
+#define TC_VERSION_MINOR 0
+#define TC_VERSION_PATCH 0
+
+/* ------------------------------------------------------------------ status */
+
+typedef int32_t tc_status;
+enum tc_status_values {
+    TC_OK = 0,
+    TC_ERROR_NULL_POINTER = 1,        /* a required pointer argument is NULL */
+    TC_ERROR_INVALID_HANDLE = 2,      /* the handle is not live */
+    TC_ERROR_INVALID_ARGUMENT = 3,    /* a value outside its documented range */
+    TC_ERROR_NON_FINITE = 4,          /* a NaN or infinite number in the input */
+    TC_ERROR_OUT_OF_RANGE = 5,        /* a vertex or index past the end */
+    TC_ERROR_CAPACITY_TOO_SMALL = 6,  /* the caller's buffer is too small */
+    TC_ERROR_STRUCT_SIZE = 7,         /* struct_size is smaller than version 1's struct */
+    TC_ERROR_INVALID_MESH = 8,        /* index count not a multiple of 3, empty mesh, unused vertex */
+    TC_ERROR_DEGENERATE_TRIANGLE = 9, /* a triangle repeats a vertex or has (near) zero area */
+    TC_ERROR_NON_MANIFOLD = 10,       /* an edge with more than two triangles, or inconsistent winding */
+    TC_ERROR_BACKEND_UNAVAILABLE = 11,/* the requested backend is not compiled in or has no device */
+    TC_ERROR_OUT_OF_MEMORY = 12,      /* host or device memory ran out; nothing was changed */
+    TC_ERROR_DIVERGED = 13,           /* the step blew up; the state was rolled back to before it */
+    TC_ERROR_DEVICE = 14,             /* the GPU runtime reported an error */
+    TC_ERROR_INTERNAL = 15            /* a bug: please report it with tc_last_error() */
+};
+
+/* --------------------------------------------------------------- backends */
+
+typedef int32_t tc_backend;
+enum tc_backend_values {
+    TC_BACKEND_AUTO = 0, /* CUDA when a usable device is present, else CPU */
+    TC_BACKEND_CPU = 1,
+    TC_BACKEND_CUDA = 2
+};
+
+/* ------------------------------------------------------------------ types */
+
+typedef struct tc_context tc_context;
+typedef struct tc_cloth tc_cloth;
+
+typedef struct tc_context_desc {
+    uint32_t struct_size;
+    int32_t backend;           /* a tc_backend value; default TC_BACKEND_AUTO */
+    uint32_t cpu_thread_count; /* CPU backend worker threads; 0 = all hardware threads */
+    int32_t cuda_device;       /* CUDA device ordinal; default 0 */
+} tc_context_desc;
+
+/* Material, solver and cutting parameters of one cloth. */
+typedef struct tc_cloth_desc {
+    uint32_t struct_size;
+    float density;            /* kg per square metre of rest area; default 0.2 */
+    float stretch_stiffness;  /* in-plane stiffness (N/m); default 2000 */
+    float bend_stiffness;     /* bending stiffness (N m); default 0.002 */
+    float strain_min;         /* singular values of the deformation are clamped to */
+    float strain_max;         /*   [strain_min, strain_max]; defaults 1.0, 1.0 */
+    float damping;            /* fraction of velocity lost per second, [0, 1); default 0.1 */
+    float gravity[3];         /* m/s^2; default (0, -9.81, 0) */
+    uint32_t substeps;        /* solver steps per tc_cloth_step; default 1 */
+    uint32_t iterations;      /* Jacobi iterations per step; default 40 */
+    float chebyshev_rho;      /* spectral radius estimate, [0, 1); 0 = plain Jacobi; default 0.95 */
+    uint32_t chebyshev_delay; /* plain Jacobi iterations before acceleration; default 5 */
+    float relaxation;         /* Jacobi under-relaxation, (0, 1]; default 0.9 */
+    uint32_t ground_enabled;  /* 1 = collide with the plane y = ground_height; default 0 */
+    float ground_height;      /* default 0 */
+    float friction;           /* [0, 1], tangential velocity kept on contact is 1 - friction; default 0.3 */
+    float collision_margin;   /* thickness kept from colliders (m); default 0.005 */
+    float max_speed;          /* velocities above this are a divergence (m/s); default 1000 */
+    float cut_snap;           /* a crossing closer than this fraction of its edge to a node
+                                 passes through the node; [0, 0.45]; default 0.2 */
+    float cut_face_margin;    /* smallest barycentric coordinate of a CutPoint inside a
+                                 face; [0, 0.3]; default 0.1 */
+} tc_cloth_desc;
+
+/* A rectangular cloth: res_u x res_v quads, each split in two triangles with
+ * alternating diagonals. Vertex (i, j), 0 <= i <= res_u, 0 <= j <= res_v, has
+ * index j * (res_u + 1) + i and sits at origin + i/res_u*width*axis_u +
+ * j/res_v*height*axis_v, with uv = (i/res_u, j/res_v). */
+typedef struct tc_grid_desc {
+    uint32_t struct_size;
+    float width;      /* along axis_u (m); default 1 */
+    float height;     /* along axis_v (m); default 1 */
+    uint32_t res_u;   /* quads along axis_u; default 32 */
+    uint32_t res_v;   /* quads along axis_v; default 32 */
+    float origin[3];  /* default (0, 0, 0) */
+    float axis_u[3];  /* unit vector; default (1, 0, 0) */
+    float axis_v[3];  /* unit vector, orthogonal to axis_u; default (0, 1, 0) */
+} tc_grid_desc;
+
+/* ---------------------------------------------------------------- library */
+
+TC_API uint32_t tc_version(void); /* (major << 16) | (minor << 8) | patch */
+TC_API const char* tc_status_string(tc_status status);
+/* Message of this thread's last failing call ("" if none). Valid until the
+ * next failing call on this thread. */
+TC_API const char* tc_last_error(void);
+
+TC_API void tc_context_desc_default(tc_context_desc* desc);
+TC_API void tc_cloth_desc_default(tc_cloth_desc* desc);
+TC_API void tc_grid_desc_default(tc_grid_desc* desc);
+
+/* ---------------------------------------------------------------- context */
+
+TC_API tc_status tc_context_create(const tc_context_desc* desc_or_null, tc_context** out_ctx);
+/* Destroys the context and every cloth still alive in it. NULL is ignored. */
+TC_API void tc_context_destroy(tc_context* ctx);
+TC_API tc_status tc_context_backend(const tc_context* ctx, tc_backend* out_backend);
+/* A short description of the device ("NVIDIA H100 80GB HBM3", "CPU, 16 threads"). */
+TC_API tc_status tc_context_device_name(const tc_context* ctx, char* out_name, uint32_t capacity);
+
+/* ------------------------------------------------------------------ cloth */
+
+TC_API tc_status tc_cloth_create_grid(tc_context* ctx, const tc_cloth_desc* desc_or_null,
+                                      const tc_grid_desc* grid, tc_cloth** out_cloth);
+/* positions_xyz: vertex_count xyz triples, the rest shape; indices:
+ * index_count / 3 triangles; uvs_or_null: vertex_count uv pairs or NULL (then
+ * all uvs are 0). Every vertex must be used; edges must be manifold (at most
+ * two triangles, consistently wound). */
+TC_API tc_status tc_cloth_create_mesh(tc_context* ctx, const tc_cloth_desc* desc_or_null,
+                                      const float* positions_xyz, uint32_t vertex_count,
+                                      const uint32_t* indices, uint32_t index_count,
+                                      const float* uvs_or_null, tc_cloth** out_cloth);
+/* NULL is ignored; a handle that is not live is ignored. */
+TC_API void tc_cloth_destroy(tc_cloth* cloth);
+/* Replaces the material, solver and cutting parameters (same checks as at
+ * creation); positions, velocities, pins and forces are kept. */
+TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc);
+
+/* Advances by dt seconds (0 < dt <= 1). On TC_ERROR_DIVERGED the cloth is
+ * restored to its state before the call. */
+TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
+
+/* Pins hold a vertex at a world position (a hard constraint); pinning a
+ * pinned vertex moves its target. Copies of a pinned vertex made by a cut
+ * stay pinned to the same target. */
+TC_API tc_status tc_cloth_pin(tc_cloth* cloth, uint32_t vertex, const float target_xyz[3]);
+TC_API tc_status tc_cloth_unpin(tc_cloth* cloth, uint32_t vertex);
+/* An external force (N) on a vertex, held until changed; zero releases. */
+TC_API tc_status tc_cloth_pull(tc_cloth* cloth, uint32_t vertex, const float force_xyz[3]);
+/* Sphere colliders, replacing the previous set: count (cx, cy, cz, radius)
+ * quadruples; count 0 removes all. At most 64. */
+TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr, uint32_t count);
+
+/* ------------------------------------------------------------ read-back */
+
+TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count, uint32_t* out_index_count);
+/* Each fills a caller-owned buffer of at least the cloth's vertex count
+ * (xyz or uv per vertex) or index count; a smaller capacity fails. */
+TC_API tc_status tc_cloth_read_positions(const tc_cloth* cloth, float* out_xyz, uint32_t capacity_vertices);
+TC_API tc_status tc_cloth_read_rest_positions(const tc_cloth* cloth, float* out_xyz, uint32_t capacity_vertices);
+TC_API tc_status tc_cloth_read_velocities(const tc_cloth* cloth, float* out_xyz, uint32_t capacity_vertices);
+/* Unit, area-weighted vertex normals of the current shape. */
+TC_API tc_status tc_cloth_read_normals(const tc_cloth* cloth, float* out_xyz, uint32_t capacity_vertices);
+TC_API tc_status tc_cloth_read_uvs(const tc_cloth* cloth, float* out_uv, uint32_t capacity_vertices);
+TC_API tc_status tc_cloth_read_indices(const tc_cloth* cloth, uint32_t* out_indices, uint32_t capacity_indices);
+
+/* ----------------------------------------------------------------- cutting */
+
+/* Cuts the cloth as it is now (world space) with a knife: the polyline
+ * points_xyz (point_count >= 2 points) swept along +blade and -blade is the
+ * cutting surface; |blade| is the blade's half-depth. Every triangle the
+ * surface crosses is cut through where the knife went: new vertices and
+ * triangles are made, and the two sides separate. A knife that misses
+ * changes nothing. out_faces_cut_or_null receives the number of faces cut.
+ * Vertex indices below the old vertex count keep their meaning; new
+ * vertices are appended. */
+TC_API tc_status tc_cloth_cut(tc_cloth* cloth, const float* points_xyz, uint32_t point_count,
+                              const float blade_xyz[3], uint32_t* out_faces_cut_or_null);
+/* The same against the rest (material) shape, for cuts planned on the pattern. */
+TC_API tc_status tc_cloth_cut_rest(tc_cloth* cloth, const float* points_xyz, uint32_t point_count,
+                                   const float blade_xyz[3], uint32_t* out_faces_cut_or_null);
+/* A screen-space drag: points_ndc are point_count (x, y) pairs in normalized
+ * device coordinates [-1, 1]; view_proj is the camera's column-major 4x4
+ * view-projection matrix (OpenGL convention, clip z in [-w, w]). The cutting
+ * surface is spanned by the camera rays through the points, between the near
+ * and far planes. */
+TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
+                                     const float* points_ndc, uint32_t point_count,
+                                     uint32_t* out_faces_cut_or_null);
+
+/* Connected pieces of the cloth (engines spawn one object per piece).
+ * Piece ids run from 0 to pieces - 1, ordered by their lowest vertex index. */
+TC_API tc_status tc_cloth_piece_count(const tc_cloth* cloth, uint32_t* out_pieces);
+TC_API tc_status tc_cloth_read_piece_ids(const tc_cloth* cloth, uint32_t* out_ids, uint32_t capacity_vertices);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* TEARCLOTH_H */

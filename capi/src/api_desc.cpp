@@ -1,0 +1,110 @@
+// api_desc.cpp - defaults of the cloth and grid descs, and their translation
+// (with range checks) into the native parameter structs.
+#include <cmath>
+
+#include "api_desc.h"
+
+using namespace tc::api;
+
+extern "C" {
+
+TC_API void tc_cloth_desc_default(tc_cloth_desc* d) {
+    if (!d) return;
+    const tc::SolverParams sp;
+    const tc::CutParams cp;
+    *d = tc_cloth_desc{};
+    d->struct_size = sizeof(tc_cloth_desc);
+    d->density = sp.density;
+    d->stretch_stiffness = sp.stretch_stiffness;
+    d->bend_stiffness = sp.bend_stiffness;
+    d->strain_min = sp.strain_min;
+    d->strain_max = sp.strain_max;
+    d->damping = sp.damping;
+    d->gravity[0] = sp.gravity.x;
+    d->gravity[1] = sp.gravity.y;
+    d->gravity[2] = sp.gravity.z;
+    d->substeps = sp.substeps;
+    d->iterations = sp.iterations;
+    d->chebyshev_rho = sp.chebyshev_rho;
+    d->chebyshev_delay = sp.chebyshev_delay;
+    d->relaxation = sp.relaxation;
+    d->ground_enabled = sp.ground_enabled;
+    d->ground_height = sp.ground_height;
+    d->friction = sp.friction;
+    d->collision_margin = sp.collision_margin;
+    d->max_speed = sp.max_speed;
+    d->cut_snap = cp.snap;
+    d->cut_face_margin = cp.face_margin;
+}
+
+TC_API void tc_grid_desc_default(tc_grid_desc* g) {
+    if (!g) return;
+    *g = tc_grid_desc{};
+    g->struct_size = sizeof(tc_grid_desc);
+    g->width = 1.0f;
+    g->height = 1.0f;
+    g->res_u = 32;
+    g->res_v = 32;
+    g->axis_u[0] = 1.0f;
+    g->axis_v[1] = 1.0f;
+}
+
+}  // extern "C"
+
+namespace tc::api {
+
+namespace {
+tc_status bad(const char* field, const char* rule) {
+    return error(TC_ERROR_INVALID_ARGUMENT, std::string("tc_cloth_desc.") + field + " " + rule);
+}
+}  // namespace
+
+tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams& cp) {
+    tc_cloth_desc d;
+    if (tc_status s = read_desc(in, d, tc_cloth_desc_default, "tc_cloth_desc")) return s;
+    const float fs[] = {d.density,          d.stretch_stiffness, d.bend_stiffness, d.strain_min,
+                        d.strain_max,       d.damping,           d.gravity[0],     d.gravity[1],
+                        d.gravity[2],       d.chebyshev_rho,     d.relaxation,     d.ground_height,
+                        d.friction,         d.collision_margin,  d.max_speed,      d.cut_snap,
+                        d.cut_face_margin};
+    for (float f : fs)
+        if (!std::isfinite(f)) return error(TC_ERROR_NON_FINITE, "tc_cloth_desc holds a NaN or infinite number");
+    if (!(d.density > 0)) return bad("density", "must be > 0");
+    if (d.stretch_stiffness < 0) return bad("stretch_stiffness", "must be >= 0");
+    if (d.bend_stiffness < 0) return bad("bend_stiffness", "must be >= 0");
+    if (!(d.strain_min > 0 && d.strain_min <= 1)) return bad("strain_min", "must lie in (0, 1]");
+    if (!(d.strain_max >= 1)) return bad("strain_max", "must be >= 1");
+    if (!(d.damping >= 0 && d.damping < 1)) return bad("damping", "must lie in [0, 1)");
+    if (d.substeps < 1 || d.substeps > 64) return bad("substeps", "must lie in [1, 64]");
+    if (d.iterations < 1 || d.iterations > 10000) return bad("iterations", "must lie in [1, 10000]");
+    if (!(d.chebyshev_rho >= 0 && d.chebyshev_rho < 1)) return bad("chebyshev_rho", "must lie in [0, 1)");
+    if (!(d.relaxation > 0 && d.relaxation <= 1)) return bad("relaxation", "must lie in (0, 1]");
+    if (d.ground_enabled > 1) return bad("ground_enabled", "must be 0 or 1");
+    if (!(d.friction >= 0 && d.friction <= 1)) return bad("friction", "must lie in [0, 1]");
+    if (!(d.collision_margin >= 0)) return bad("collision_margin", "must be >= 0");
+    if (!(d.max_speed > 0)) return bad("max_speed", "must be > 0");
+    if (!(d.cut_snap >= 0 && d.cut_snap <= 0.45f)) return bad("cut_snap", "must lie in [0, 0.45]");
+    if (!(d.cut_face_margin >= 0 && d.cut_face_margin <= 0.3f)) return bad("cut_face_margin", "must lie in [0, 0.3]");
+    sp.density = d.density;
+    sp.stretch_stiffness = d.stretch_stiffness;
+    sp.bend_stiffness = d.bend_stiffness;
+    sp.strain_min = d.strain_min;
+    sp.strain_max = d.strain_max;
+    sp.damping = d.damping;
+    sp.gravity = vec3{d.gravity[0], d.gravity[1], d.gravity[2]};
+    sp.substeps = d.substeps;
+    sp.iterations = d.iterations;
+    sp.chebyshev_rho = d.chebyshev_rho;
+    sp.chebyshev_delay = d.chebyshev_delay;
+    sp.relaxation = d.relaxation;
+    sp.ground_enabled = d.ground_enabled;
+    sp.ground_height = d.ground_height;
+    sp.friction = d.friction;
+    sp.collision_margin = d.collision_margin;
+    sp.max_speed = d.max_speed;
+    cp.snap = d.cut_snap;
+    cp.face_margin = d.cut_face_margin;
+    return TC_OK;
+}
+
+}  // namespace tc::api

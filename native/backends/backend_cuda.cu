@@ -1,0 +1,60 @@
+// backend_cuda.cu - the CUDA backend: ClothOn over CudaExec, one stream per context.
+#include <cuda_runtime.h>
+
+#include <string>
+
+#include "backends/cloth_on.h"
+#include "exec/cuda_exec.cuh"
+
+namespace tc {
+
+namespace {
+class CudaBackend final : public Backend {
+public:
+    CudaBackend(int device, cudaStream_t stream) : stream_(stream), ex_(device, stream) {
+        cudaDeviceProp prop{};
+        if (cudaGetDeviceProperties(&prop, device) == cudaSuccess) name_ = prop.name;
+    }
+    ~CudaBackend() override {
+        ex_.sync();
+        cudaStreamDestroy(stream_);
+    }
+    tc_backend kind() const override { return TC_BACKEND_CUDA; }
+    std::string device_name() const override { return name_; }
+    std::unique_ptr<Cloth> create_cloth(const HostMesh& m, const SolverParams& sp, const CutParams& cp) override {
+        ex_.activate();
+        return std::make_unique<ClothOn<CudaExec>>(ex_, m, sp, cp);
+    }
+
+private:
+    cudaStream_t stream_;
+    CudaExec ex_;
+    std::string name_ = "CUDA device";
+};
+}  // namespace
+
+bool cuda_backend_available() {
+    int n = 0;
+    if (cudaGetDeviceCount(&n) != cudaSuccess) {
+        cudaGetLastError();
+        return false;
+    }
+    return n > 0;
+}
+
+std::unique_ptr<Backend> make_cuda_backend(int device) {
+    int n = 0;
+    if (cudaGetDeviceCount(&n) != cudaSuccess || n == 0) {
+        cudaGetLastError();
+        fail(TC_ERROR_BACKEND_UNAVAILABLE, "no usable CUDA device is present");
+    }
+    if (device < 0 || device >= n)
+        fail(TC_ERROR_BACKEND_UNAVAILABLE,
+             "CUDA device " + std::to_string(device) + " does not exist (" + std::to_string(n) + " present)");
+    TC_CUDA(cudaSetDevice(device));
+    cudaStream_t s = nullptr;
+    TC_CUDA(cudaStreamCreateWithFlags(&s, cudaStreamNonBlocking));
+    return std::make_unique<CudaBackend>(device, s);
+}
+
+}  // namespace tc

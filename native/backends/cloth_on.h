@@ -1,0 +1,147 @@
+// cloth_on.h - Cloth implemented once over an execution policy Ex (CpuExec or
+// CudaExec). backend_cpu.cpp and backend_cuda.cu instantiate it; neither holds
+// any algorithm of its own.
+#pragma once
+
+#include <chrono>
+#include <string>
+
+#include "core/cloth.h"
+#include "core/cloth_state.h"
+#include "core/error.h"
+#include "remesh/cut_mesh.h"
+#include "solver/build_constraints.h"
+#include "solver/pd_step.h"
+#include "solver/vertex_normals.h"
+#include "topology/build_topology.h"
+#include "topology/connected_pieces.h"
+
+namespace tc {
+
+template <class Ex>
+ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp) {
+    Memory& mem = ex.memory();
+    ClothState st;
+    const uint32_t V = static_cast<uint32_t>(m.positions.size());
+    st.vertex_count = V;
+    st.face_count = static_cast<uint32_t>(m.faces.size() / 3);
+    st.x = make_array(mem, m.positions);
+    st.rest = make_array(mem, m.positions);
+    st.v = Array<vec3>(mem, V);
+    st.v.set_zero();
+    st.uv = Array<vec2>(mem, V);
+    if (m.uvs.size() == V)
+        st.uv.upload(m.uvs);
+    else
+        st.uv.set_zero();
+    st.pinned = Array<uint32_t>(mem, V);
+    st.pinned.set_zero();
+    st.pin_target = Array<vec3>(mem, V);
+    st.pin_target.set_zero();
+    st.force = Array<vec3>(mem, V);
+    st.force.set_zero();
+    st.faces = make_array(mem, m.faces);
+    st.topo = build_topology(ex, V, st.faces.data(), st.face_count);
+    st.con = build_constraints(ex, st, sp);
+    return st;
+}
+
+template <class T>
+void write_one(Array<T>& a, uint32_t i, const T& value) {
+    a.memory()->to_space(a.data() + i, &value, sizeof(T));
+}
+
+template <class Ex>
+class ClothOn final : public Cloth {
+public:
+    ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
+        : ex_(ex), sp_(sp), cp_(cp), st_(upload_state(ex, m, sp)) {}
+
+    uint32_t vertex_count() const override { return st_.vertex_count; }
+    uint32_t face_count() const override { return st_.face_count; }
+
+    void set_params(const SolverParams& p) override {
+        Constraints c = build_constraints(ex_, st_, p);
+        st_.con = std::move(c);
+        sp_ = p;
+    }
+    const SolverParams& params() const override { return sp_; }
+    void set_cut_params(const CutParams& p) override { cp_ = p; }
+
+    void step(float dt) override {
+        const uint32_t n = sp_.substeps ? sp_.substeps : 1;
+        const float h = dt / float(n);
+        Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
+        for (uint32_t i = 0; i < n; ++i) pd_step(ex_, st_, scratch_, sp_, h, col);
+    }
+
+    void pin(uint32_t i, vec3 target) override {
+        write_one(st_.pin_target, i, target);
+        write_one(st_.pinned, i, 1u);
+        write_one(st_.x, i, target);
+        write_one(st_.v, i, vec3{0.0f, 0.0f, 0.0f});
+    }
+    void unpin(uint32_t i) override { write_one(st_.pinned, i, 0u); }
+    void pull(uint32_t i, vec3 f) override { write_one(st_.force, i, f); }
+    void set_spheres(const std::vector<Sphere>& s) override {
+        Array<Sphere> a(ex_.memory(), s.size());
+        a.upload(s);
+        spheres_ = std::move(a);
+        sphere_count_ = s.size();
+    }
+
+    void read_positions(vec3* out) const override { st_.x.download(out, st_.vertex_count); }
+    void read_rest_positions(vec3* out) const override { st_.rest.download(out, st_.vertex_count); }
+    void read_velocities(vec3* out) const override { st_.v.download(out, st_.vertex_count); }
+    void read_normals(vec3* out) override {
+        Array<vec3> n(ex_.memory(), st_.vertex_count);
+        vertex_normals(ex_, st_, n.data());
+        n.download(out, st_.vertex_count);
+    }
+    void read_uvs(vec2* out) const override { st_.uv.download(out, st_.vertex_count); }
+    void read_indices(uint32_t* out) const override { st_.faces.download(out, 3 * size_t(st_.face_count)); }
+
+    uint32_t cut(const Knife& knife, bool rest_space) override {
+        CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_);
+        if (r.faces_cut == 0) return 0;
+        st_ = std::move(r.state);  // the commit: the old state is released only now
+        return r.faces_cut;
+    }
+    const CutTimings& last_cut_timings() const override { return timings_; }
+
+    uint32_t pieces(uint32_t* out) override {
+        Array<uint32_t> ids(ex_.memory(), st_.vertex_count);
+        const uint32_t n = connected_pieces(ex_, st_.topo, ids.data());
+        if (out) ids.download(out, st_.vertex_count);
+        return n;
+    }
+
+    ClothSnapshot snapshot() const override {
+        ClothSnapshot s;
+        s.x = st_.x.to_vector();
+        s.v = st_.v.to_vector();
+        s.rest = st_.rest.to_vector();
+        s.uv = st_.uv.to_vector();
+        s.faces = st_.faces.to_vector();
+        s.pinned = st_.pinned.to_vector();
+        s.pin_target = st_.pin_target.to_vector();
+        s.force = st_.force.to_vector();
+        s.edges = st_.topo.edges.to_vector();
+        s.edge_faces = st_.topo.edge_faces.to_vector();
+        s.face_edges = st_.topo.face_edges.to_vector();
+        s.mass = st_.con.mass.to_vector();
+        return s;
+    }
+
+private:
+    Ex& ex_;
+    SolverParams sp_;
+    CutParams cp_;
+    ClothState st_;
+    StepScratch scratch_;
+    Array<Sphere> spheres_;
+    size_t sphere_count_ = 0;
+    CutTimings timings_;
+};
+
+}  // namespace tc

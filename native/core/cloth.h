@@ -1,0 +1,92 @@
+// cloth.h - the native cloth object behind a tc_cloth handle, and the backend
+// that makes cloths (one per context). Implemented once as a template over the
+// execution policy (backends/cloth_on.h) and instantiated for each backend.
+//
+// Threading: a Cloth and its Backend are used by one thread at a time.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/host_mesh.h"
+#include "core/math.h"
+#include "core/params.h"
+#include "remesh/knife.h"
+#include "tearcloth.h"
+
+namespace tc {
+
+// A host copy of every array of a cloth, for tests and comparisons.
+struct ClothSnapshot {
+    std::vector<vec3> x, v, rest;
+    std::vector<vec2> uv;
+    std::vector<uint32_t> faces, pinned;
+    std::vector<vec3> pin_target, force;
+    std::vector<uint32_t> edges, edge_faces, face_edges;
+    std::vector<float> mass;
+};
+
+// Seconds spent per phase of the last cut (measured with device events on
+// CUDA, the host clock on the CPU), for the benchmark.
+struct CutTimings {
+    double crossings = 0, cutinfo = 0, counts_scans = 0, new_nodes = 0, new_faces = 0, mapping = 0,
+           rebuild = 0, total = 0;
+};
+
+class Cloth {
+public:
+    virtual ~Cloth() = default;
+
+    virtual uint32_t vertex_count() const = 0;
+    virtual uint32_t face_count() const = 0;
+
+    virtual void set_params(const SolverParams& p) = 0;
+    virtual const SolverParams& params() const = 0;
+    virtual void set_cut_params(const CutParams& p) = 0;
+
+    // Advances by dt; throws TC_ERROR_DIVERGED with the state restored.
+    virtual void step(float dt) = 0;
+
+    virtual void pin(uint32_t vertex, vec3 target) = 0;
+    virtual void unpin(uint32_t vertex) = 0;
+    virtual void pull(uint32_t vertex, vec3 force) = 0;
+    virtual void set_spheres(const std::vector<Sphere>& spheres) = 0;
+
+    // Read-back into host buffers of vertex_count() (or 3 * face_count()) entries.
+    virtual void read_positions(vec3* out) const = 0;
+    virtual void read_rest_positions(vec3* out) const = 0;
+    virtual void read_velocities(vec3* out) const = 0;
+    virtual void read_normals(vec3* out) = 0;
+    virtual void read_uvs(vec2* out) const = 0;
+    virtual void read_indices(uint32_t* out) const = 0;
+
+    // Cuts along the knife's surface, against the current shape or the rest
+    // shape; all or nothing. Returns the number of faces cut.
+    virtual uint32_t cut(const Knife& knife, bool rest_space) = 0;
+    virtual const CutTimings& last_cut_timings() const = 0;
+
+    // Connected pieces: returns their count; fills one id per vertex if asked.
+    virtual uint32_t pieces(uint32_t* out_ids_or_null) = 0;
+
+    virtual ClothSnapshot snapshot() const = 0;
+};
+
+class Backend {
+public:
+    virtual ~Backend() = default;
+    virtual tc_backend kind() const = 0;
+    virtual std::string device_name() const = 0;
+    // The mesh must have passed validate_mesh.
+    virtual std::unique_ptr<Cloth> create_cloth(const HostMesh& mesh, const SolverParams& sp,
+                                                const CutParams& cp) = 0;
+};
+
+std::unique_ptr<Backend> make_cpu_backend(int threads);
+// Throws TC_ERROR_BACKEND_UNAVAILABLE when CUDA is not compiled in or no
+// usable device is present.
+std::unique_ptr<Backend> make_cuda_backend(int device);
+bool cuda_backend_available();
+
+}  // namespace tc

@@ -1,0 +1,53 @@
+// cloth_state.h - everything one cloth owns, in the backend's memory: the
+// vertex attributes, the faces, their topology and the solver's constraint
+// data derived from them. A topology change builds a whole new ClothState
+// and swaps it in, so a failure midway leaves the old one untouched.
+#pragma once
+
+#include <cstdint>
+
+#include "core/math.h"
+#include "core/memory.h"
+#include "core/params.h"
+#include "core/topology.h"
+
+namespace tc {
+
+// Projective-dynamics constraint data, derived from the rest shape and the
+// topology (see solver/build_constraints.h).
+struct Constraints {
+    // #F: inverse of the rest-shape edge matrix in the face's own 2-D frame
+    // (row-major 2x2), and the stretch weight (stiffness * rest area).
+    Array<float> face_dinv;  // #F by 4
+    Array<float> face_weight;
+    Array<float> face_area;  // #F rest areas
+    // #E: hinge weights of the bending constraint over the edge's endpoints
+    // and its two opposite vertices, the rest curvature vector's length and
+    // the weight; boundary edges have weight 0.
+    Array<float> hinge_k;  // #E by 4
+    Array<uint32_t> hinge_opposite;  // #E by 2 (kNone on a boundary edge)
+    Array<float> hinge_rest;
+    Array<float> hinge_weight;
+    // #V: lumped mass and the constraint part of the Jacobi diagonal.
+    Array<float> mass;
+    Array<float> diag;
+};
+
+struct ClothState {
+    uint32_t vertex_count = 0;
+    uint32_t face_count = 0;
+
+    Array<vec3> x;     // positions
+    Array<vec3> v;     // velocities
+    Array<vec3> rest;  // rest (material) positions
+    Array<vec2> uv;
+    Array<uint32_t> pinned;  // 1 if held at pin_target
+    Array<vec3> pin_target;
+    Array<vec3> force;  // external force held on each vertex
+    Array<uint32_t> faces;  // #F by 3
+
+    Topology topo;
+    Constraints con;
+};
+
+}  // namespace tc

@@ -1,0 +1,55 @@
+// math.h - small fixed-size vector types used by every kernel, host and device.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+
+#include "hd.h"
+
+namespace tc {
+
+struct vec2 {
+    float x, y;
+};
+struct vec3 {
+    float x, y, z;
+};
+
+static_assert(sizeof(vec2) == 8 && sizeof(vec3) == 12, "vectors must pack like float arrays");
+
+TC_HD TC_INLINE vec3 make_vec3(float x, float y, float z) { return vec3{x, y, z}; }
+TC_HD TC_INLINE vec3 operator+(vec3 a, vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+TC_HD TC_INLINE vec3 operator-(vec3 a, vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+TC_HD TC_INLINE vec3 operator-(vec3 a) { return {-a.x, -a.y, -a.z}; }
+TC_HD TC_INLINE vec3 operator*(vec3 a, float s) { return {a.x * s, a.y * s, a.z * s}; }
+TC_HD TC_INLINE vec3 operator*(float s, vec3 a) { return {a.x * s, a.y * s, a.z * s}; }
+TC_HD TC_INLINE vec3& operator+=(vec3& a, vec3 b) {
+    a.x += b.x;
+    a.y += b.y;
+    a.z += b.z;
+    return a;
+}
+TC_HD TC_INLINE vec3& operator-=(vec3& a, vec3 b) {
+    a.x -= b.x;
+    a.y -= b.y;
+    a.z -= b.z;
+    return a;
+}
+TC_HD TC_INLINE float dot(vec3 a, vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+TC_HD TC_INLINE vec3 cross(vec3 a, vec3 b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+TC_HD TC_INLINE float length(vec3 a) { return sqrtf(dot(a, a)); }
+TC_HD TC_INLINE vec3 lerp(vec3 a, vec3 b, float t) { return a + (b - a) * t; }
+
+TC_HD TC_INLINE vec2 operator+(vec2 a, vec2 b) { return {a.x + b.x, a.y + b.y}; }
+TC_HD TC_INLINE vec2 operator-(vec2 a, vec2 b) { return {a.x - b.x, a.y - b.y}; }
+TC_HD TC_INLINE vec2 operator*(vec2 a, float s) { return {a.x * s, a.y * s}; }
+TC_HD TC_INLINE vec2 lerp(vec2 a, vec2 b, float t) { return a + (b - a) * t; }
+
+TC_HD TC_INLINE bool is_finite(float f) { return f - f == 0.0f; }
+TC_HD TC_INLINE bool is_finite(vec3 a) { return is_finite(a.x) && is_finite(a.y) && is_finite(a.z); }
+
+TC_HD TC_INLINE float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+
+}  // namespace tc

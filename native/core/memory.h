@@ -1,0 +1,101 @@
+// memory.h - a memory space (host RAM or one GPU's memory) and Array<T>, an
+// owning, move-only buffer that lives in one. All mesh and solver data is held
+// in Arrays so that the same code owns data on either backend.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace tc {
+
+class Memory {
+public:
+    virtual ~Memory() = default;
+    // Throws tc::Error(TC_ERROR_OUT_OF_MEMORY) when the space is exhausted.
+    virtual void* allocate(size_t bytes) = 0;
+    virtual void deallocate(void* p) noexcept = 0;
+    virtual void to_space(void* dst, const void* host_src, size_t bytes) = 0;
+    virtual void to_host(void* host_dst, const void* src, size_t bytes) const = 0;
+    virtual void within(void* dst, const void* src, size_t bytes) = 0;
+    virtual void zero(void* dst, size_t bytes) = 0;
+    virtual bool is_host() const = 0;
+};
+
+template <class T>
+class Array {
+public:
+    Array() = default;
+    Array(Memory& mem, size_t n) : mem_(&mem), n_(n) {
+        if (n) ptr_ = static_cast<T*>(mem.allocate(n * sizeof(T)));
+    }
+    ~Array() { release(); }
+    Array(const Array&) = delete;
+    Array& operator=(const Array&) = delete;
+    Array(Array&& o) noexcept : mem_(o.mem_), ptr_(o.ptr_), n_(o.n_) {
+        o.ptr_ = nullptr;
+        o.n_ = 0;
+    }
+    Array& operator=(Array&& o) noexcept {
+        if (this != &o) {
+            release();
+            mem_ = o.mem_;
+            ptr_ = o.ptr_;
+            n_ = o.n_;
+            o.ptr_ = nullptr;
+            o.n_ = 0;
+        }
+        return *this;
+    }
+
+    T* data() { return ptr_; }
+    const T* data() const { return ptr_; }
+    size_t size() const { return n_; }
+    bool empty() const { return n_ == 0; }
+    Memory* memory() const { return mem_; }
+
+    void upload(const T* host, size_t count) {
+        if (count) mem_->to_space(ptr_, host, count * sizeof(T));
+    }
+    void upload(const std::vector<T>& host) { upload(host.data(), host.size()); }
+    void download(T* host, size_t count) const {
+        if (count) mem_->to_host(host, ptr_, count * sizeof(T));
+    }
+    std::vector<T> to_vector() const {
+        std::vector<T> h(n_);
+        download(h.data(), n_);
+        return h;
+    }
+    // Copies the first count elements of src (same space) into this array.
+    void copy_from(const Array& src, size_t count) {
+        if (count) mem_->within(ptr_, src.ptr_, count * sizeof(T));
+    }
+    void set_zero() {
+        if (n_) mem_->zero(ptr_, n_ * sizeof(T));
+    }
+    Array clone() const {
+        Array a(*mem_, n_);
+        a.copy_from(*this, n_);
+        return a;
+    }
+
+private:
+    void release() {
+        if (ptr_) mem_->deallocate(ptr_);
+        ptr_ = nullptr;
+        n_ = 0;
+    }
+    Memory* mem_ = nullptr;
+    T* ptr_ = nullptr;
+    size_t n_ = 0;
+};
+
+template <class T>
+Array<T> make_array(Memory& mem, const std::vector<T>& host) {
+    Array<T> a(mem, host.size());
+    a.upload(host);
+    return a;
+}
+
+}  // namespace tc

@@ -1,0 +1,43 @@
+// params.h - the native mirror of tc_cloth_desc: plain values, validated once
+// by the C API layer.
+#pragma once
+
+#include <cstdint>
+
+#include "core/math.h"
+
+namespace tc {
+
+struct SolverParams {
+    float density = 0.2f;
+    float stretch_stiffness = 2000.0f;
+    float bend_stiffness = 0.002f;
+    float strain_min = 1.0f;
+    float strain_max = 1.0f;
+    float damping = 0.1f;
+    vec3 gravity{0.0f, -9.81f, 0.0f};
+    uint32_t substeps = 1;
+    uint32_t iterations = 40;
+    float chebyshev_rho = 0.95f;
+    uint32_t chebyshev_delay = 5;
+    float relaxation = 0.9f;
+    uint32_t ground_enabled = 0;
+    float ground_height = 0.0f;
+    float friction = 0.3f;
+    float collision_margin = 0.005f;
+    float max_speed = 1000.0f;
+};
+
+struct CutParams {
+    float snap = 0.2f;
+    float face_margin = 0.1f;
+};
+
+constexpr uint32_t kMaxSpheres = 64;
+
+struct Sphere {
+    vec3 c;
+    float r;
+};
+
+}  // namespace tc

@@ -1,0 +1,133 @@
+// cpu_exec.h - the CPU half of the backend seam: element functions run as a
+// multi-threaded loop (OpenMP), prefix sums and reductions are two-pass
+// parallel algorithms whose results do not depend on the thread count.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "core/error.h"
+#include "core/memory.h"
+
+namespace tc {
+
+class HostMemory final : public Memory {
+public:
+    void* allocate(size_t bytes) override {
+        void* p = std::malloc(bytes ? bytes : 1);
+        if (!p) fail(TC_ERROR_OUT_OF_MEMORY, "host allocation of " + std::to_string(bytes) + " bytes failed");
+        return p;
+    }
+    void deallocate(void* p) noexcept override { std::free(p); }
+    void to_space(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
+    void to_host(void* dst, const void* src, size_t bytes) const override { std::memcpy(dst, src, bytes); }
+    void within(void* dst, const void* src, size_t bytes) override { std::memmove(dst, src, bytes); }
+    void zero(void* dst, size_t bytes) override { std::memset(dst, 0, bytes); }
+    bool is_host() const override { return true; }
+};
+
+class CpuExec {
+public:
+    static constexpr bool is_device = false;
+
+    explicit CpuExec(int threads) : threads_(threads > 0 ? threads : default_threads()) {}
+
+    static int default_threads() {
+#ifdef _OPENMP
+        return omp_get_num_procs();
+#else
+        return 1;
+#endif
+    }
+    int threads() const { return threads_; }
+    Memory& memory() { return mem_; }
+
+    // Calls f(i) for every i in [0, n), in parallel.
+    template <class F>
+    void for_each(uint32_t n, const F& f) {
+        if (n == 0) return;
+        const int64_t count = n;
+#ifdef _OPENMP
+        if (threads_ > 1 && n >= 256) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
+            for (int64_t i = 0; i < count; ++i) f(static_cast<uint32_t>(i));
+            return;
+        }
+#endif
+        for (int64_t i = 0; i < count; ++i) f(static_cast<uint32_t>(i));
+    }
+
+    // out[i] = sum of in[0..i); returns the total. in and out may be the same.
+    uint32_t exclusive_scan(const uint32_t* in, uint32_t* out, uint32_t n) {
+        if (n == 0) return 0;
+        const int chunks = (threads_ > 1 && n >= 65536) ? threads_ : 1;
+        std::vector<uint64_t> sums(chunks + 1, 0);
+        auto range = [&](int c, uint32_t& b, uint32_t& e) {
+            b = static_cast<uint32_t>(uint64_t(n) * c / chunks);
+            e = static_cast<uint32_t>(uint64_t(n) * (c + 1) / chunks);
+        };
+        run_chunks(chunks, [&](int c) {
+            uint32_t b, e;
+            range(c, b, e);
+            uint64_t s = 0;
+            for (uint32_t i = b; i < e; ++i) s += in[i];
+            sums[c + 1] = s;
+        });
+        for (int c = 0; c < chunks; ++c) sums[c + 1] += sums[c];
+        if (sums[chunks] > 0xffffffffull) fail(TC_ERROR_OUT_OF_MEMORY, "element count overflows 32 bits");
+        run_chunks(chunks, [&](int c) {
+            uint32_t b, e;
+            range(c, b, e);
+            uint32_t s = static_cast<uint32_t>(sums[c]);
+            for (uint32_t i = b; i < e; ++i) {
+                const uint32_t v = in[i];
+                out[i] = s;
+                s += v;
+            }
+        });
+        return static_cast<uint32_t>(sums[chunks]);
+    }
+
+    uint32_t reduce_max(const uint32_t* in, uint32_t n) {
+        uint32_t m = 0;
+        for (uint32_t i = 0; i < n; ++i) m = std::max(m, in[i]);
+        return m;
+    }
+    uint32_t reduce_sum(const uint32_t* in, uint32_t n) {
+        uint64_t s = 0;
+        for (uint32_t i = 0; i < n; ++i) s += in[i];
+        return static_cast<uint32_t>(s);
+    }
+
+    template <class T>
+    T read(const T* p) const {
+        return *p;
+    }
+    void sync() {}
+
+private:
+    template <class F>
+    void run_chunks(int chunks, const F& f) {
+#ifdef _OPENMP
+        if (chunks > 1) {
+#pragma omp parallel for num_threads(chunks) schedule(static, 1)
+            for (int c = 0; c < chunks; ++c) f(c);
+            return;
+        }
+#endif
+        for (int c = 0; c < chunks; ++c) f(c);
+    }
+
+    int threads_;
+    HostMemory mem_;
+};
+
+}  // namespace tc

@@ -1,0 +1,162 @@
+// cuda_exec.cuh - the CUDA half of the backend seam: element functions run as
+// a grid on the context's stream, prefix sums and reductions come from CUB
+// with explicit, grow-only temporary storage. Every runtime call is checked.
+#pragma once
+
+#include <cuda_runtime.h>
+
+#include <cub/device/device_reduce.cuh>
+#include <cub/device/device_scan.cuh>
+#include <string>
+
+#include "core/error.h"
+#include "core/memory.h"
+
+namespace tc {
+
+inline void cuda_check(cudaError_t e, const char* what) {
+    if (e == cudaSuccess) return;
+    cudaGetLastError();  // clear a sticky-free error so the next call starts clean
+    const tc_status s = (e == cudaErrorMemoryAllocation) ? TC_ERROR_OUT_OF_MEMORY : TC_ERROR_DEVICE;
+    fail(s, std::string(what) + ": " + cudaGetErrorString(e));
+}
+#define TC_CUDA(call) ::tc::cuda_check((call), #call)
+
+class DeviceMemory final : public Memory {
+public:
+    explicit DeviceMemory(cudaStream_t s) : stream_(s) {}
+    void* allocate(size_t bytes) override {
+        void* p = nullptr;
+        const cudaError_t e = cudaMalloc(&p, bytes ? bytes : 1);
+        if (e != cudaSuccess) {
+            cudaGetLastError();
+            fail(e == cudaErrorMemoryAllocation ? TC_ERROR_OUT_OF_MEMORY : TC_ERROR_DEVICE,
+                 "device allocation of " + std::to_string(bytes) + " bytes failed: " + cudaGetErrorString(e));
+        }
+        return p;
+    }
+    void deallocate(void* p) noexcept override { cudaFree(p); }
+    void to_space(void* dst, const void* src, size_t bytes) override {
+        TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_));
+        TC_CUDA(cudaStreamSynchronize(stream_));
+    }
+    void to_host(void* dst, const void* src, size_t bytes) const override {
+        TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_));
+        TC_CUDA(cudaStreamSynchronize(stream_));
+    }
+    void within(void* dst, const void* src, size_t bytes) override {
+        TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToDevice, stream_));
+    }
+    void zero(void* dst, size_t bytes) override { TC_CUDA(cudaMemsetAsync(dst, 0, bytes, stream_)); }
+    bool is_host() const override { return false; }
+
+private:
+    cudaStream_t stream_;
+};
+
+template <class F>
+__global__ void tc_for_each_kernel(uint32_t n, F f) {
+    const uint32_t i = blockIdx.x * blockDim.x + threadIdx.x;
+    if (i < n) f(i);
+}
+
+__global__ inline void tc_scan_total_kernel(const uint32_t* last_in, const uint32_t* last_out, uint32_t* total) {
+    *total = *last_in + *last_out;
+}
+
+class CudaExec {
+public:
+    static constexpr bool is_device = true;
+
+    CudaExec(int device, cudaStream_t stream) : device_(device), stream_(stream), mem_(stream) {
+        TC_CUDA(cudaMallocHost(&pinned_, 64));
+    }
+    ~CudaExec() {
+        if (scratch_) cudaFree(scratch_);
+        if (scalars_) cudaFree(scalars_);
+        if (pinned_) cudaFreeHost(pinned_);
+    }
+    CudaExec(const CudaExec&) = delete;
+    CudaExec& operator=(const CudaExec&) = delete;
+
+    Memory& memory() { return mem_; }
+    cudaStream_t stream() const { return stream_; }
+    int device() const { return device_; }
+    void activate() { TC_CUDA(cudaSetDevice(device_)); }
+
+    template <class F>
+    void for_each(uint32_t n, const F& f) {
+        if (n == 0) return;
+        constexpr uint32_t block = 256;
+        tc_for_each_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(n, f);
+        TC_CUDA(cudaGetLastError());
+    }
+
+    // out[i] = sum of in[0..i); returns the total (the one value read back).
+    uint32_t exclusive_scan(const uint32_t* in, uint32_t* out, uint32_t n) {
+        if (n == 0) return 0;
+        uint32_t* s = scalars();
+        TC_CUDA(cudaMemcpyAsync(s, in + n - 1, sizeof(uint32_t), cudaMemcpyDeviceToDevice, stream_));
+        size_t bytes = 0;
+        TC_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, bytes, in, out, n, stream_));
+        TC_CUDA(cub::DeviceScan::ExclusiveSum(scratch(bytes), bytes, in, out, n, stream_));
+        tc_scan_total_kernel<<<1, 1, 0, stream_>>>(s, out + n - 1, s + 1);
+        TC_CUDA(cudaGetLastError());
+        return read(s + 1);
+    }
+
+    uint32_t reduce_max(const uint32_t* in, uint32_t n) {
+        if (n == 0) return 0;
+        uint32_t* s = scalars();
+        size_t bytes = 0;
+        TC_CUDA(cub::DeviceReduce::Max(nullptr, bytes, in, s, n, stream_));
+        TC_CUDA(cub::DeviceReduce::Max(scratch(bytes), bytes, in, s, n, stream_));
+        return read(s);
+    }
+    uint32_t reduce_sum(const uint32_t* in, uint32_t n) {
+        if (n == 0) return 0;
+        uint32_t* s = scalars();
+        size_t bytes = 0;
+        TC_CUDA(cub::DeviceReduce::Sum(nullptr, bytes, in, s, n, stream_));
+        TC_CUDA(cub::DeviceReduce::Sum(scratch(bytes), bytes, in, s, n, stream_));
+        return read(s);
+    }
+
+    template <class T>
+    T read(const T* p) {
+        static_assert(sizeof(T) <= 64, "read() is for single values");
+        TC_CUDA(cudaMemcpyAsync(pinned_, p, sizeof(T), cudaMemcpyDeviceToHost, stream_));
+        TC_CUDA(cudaStreamSynchronize(stream_));
+        T v;
+        memcpy(&v, pinned_, sizeof(T));
+        return v;
+    }
+    void sync() { TC_CUDA(cudaStreamSynchronize(stream_)); }
+
+private:
+    void* scratch(size_t bytes) {
+        if (bytes > scratch_bytes_) {
+            if (scratch_) TC_CUDA(cudaFree(scratch_));
+            scratch_ = nullptr;
+            scratch_bytes_ = 0;
+            const size_t want = bytes + bytes / 2;
+            scratch_ = mem_.allocate(want);
+            scratch_bytes_ = want;
+        }
+        return scratch_;
+    }
+    uint32_t* scalars() {
+        if (!scalars_) scalars_ = static_cast<uint32_t*>(mem_.allocate(16 * sizeof(uint32_t)));
+        return scalars_;
+    }
+
+    int device_;
+    cudaStream_t stream_;
+    DeviceMemory mem_;
+    void* scratch_ = nullptr;
+    size_t scratch_bytes_ = 0;
+    uint32_t* scalars_ = nullptr;
+    void* pinned_ = nullptr;
+};
+
+}  // namespace tc

@@ -1,0 +1,87 @@
+// knife.cpp - building the cutting ribbon from a blade or a screen-space drag.
+#include "remesh/knife.h"
+
+#include <cmath>
+
+namespace tc {
+
+Knife knife_from_blade(const vec3* points, uint32_t count, vec3 blade) {
+    Knife k;
+    k.a.reserve(count);
+    k.b.reserve(count);
+    for (uint32_t i = 0; i < count; ++i) {
+        k.a.push_back(points[i] - blade);
+        k.b.push_back(points[i] + blade);
+    }
+    return k;
+}
+
+namespace {
+// Inverse of a 4x4 matrix (column-major) by cofactors, in double.
+bool invert4(const float m[16], double inv[16]) {
+    double a[16];
+    for (int i = 0; i < 16; ++i) a[i] = m[i];
+    inv[0] = a[5] * a[10] * a[15] - a[5] * a[11] * a[14] - a[9] * a[6] * a[15] + a[9] * a[7] * a[14] +
+             a[13] * a[6] * a[11] - a[13] * a[7] * a[10];
+    inv[4] = -a[4] * a[10] * a[15] + a[4] * a[11] * a[14] + a[8] * a[6] * a[15] - a[8] * a[7] * a[14] -
+             a[12] * a[6] * a[11] + a[12] * a[7] * a[10];
+    inv[8] = a[4] * a[9] * a[15] - a[4] * a[11] * a[13] - a[8] * a[5] * a[15] + a[8] * a[7] * a[13] +
+             a[12] * a[5] * a[11] - a[12] * a[7] * a[9];
+    inv[12] = -a[4] * a[9] * a[14] + a[4] * a[10] * a[13] + a[8] * a[5] * a[14] - a[8] * a[6] * a[13] -
+              a[12] * a[5] * a[10] + a[12] * a[6] * a[9];
+    inv[1] = -a[1] * a[10] * a[15] + a[1] * a[11] * a[14] + a[9] * a[2] * a[15] - a[9] * a[3] * a[14] -
+             a[13] * a[2] * a[11] + a[13] * a[3] * a[10];
+    inv[5] = a[0] * a[10] * a[15] - a[0] * a[11] * a[14] - a[8] * a[2] * a[15] + a[8] * a[3] * a[14] +
+             a[12] * a[2] * a[11] - a[12] * a[3] * a[10];
+    inv[9] = -a[0] * a[9] * a[15] + a[0] * a[11] * a[13] + a[8] * a[1] * a[15] - a[8] * a[3] * a[13] -
+             a[12] * a[1] * a[11] + a[12] * a[3] * a[9];
+    inv[13] = a[0] * a[9] * a[14] - a[0] * a[10] * a[13] - a[8] * a[1] * a[14] + a[8] * a[2] * a[13] +
+              a[12] * a[1] * a[10] - a[12] * a[2] * a[9];
+    inv[2] = a[1] * a[6] * a[15] - a[1] * a[7] * a[14] - a[5] * a[2] * a[15] + a[5] * a[3] * a[14] +
+             a[13] * a[2] * a[7] - a[13] * a[3] * a[6];
+    inv[6] = -a[0] * a[6] * a[15] + a[0] * a[7] * a[14] + a[4] * a[2] * a[15] - a[4] * a[3] * a[14] -
+             a[12] * a[2] * a[7] + a[12] * a[3] * a[6];
+    inv[10] = a[0] * a[5] * a[15] - a[0] * a[7] * a[13] - a[4] * a[1] * a[15] + a[4] * a[3] * a[13] +
+              a[12] * a[1] * a[7] - a[12] * a[3] * a[5];
+    inv[14] = -a[0] * a[5] * a[14] + a[0] * a[6] * a[13] + a[4] * a[1] * a[14] - a[4] * a[2] * a[13] -
+              a[12] * a[1] * a[6] + a[12] * a[2] * a[5];
+    inv[3] = -a[1] * a[6] * a[11] + a[1] * a[7] * a[10] + a[5] * a[2] * a[11] - a[5] * a[3] * a[10] -
+             a[9] * a[2] * a[7] + a[9] * a[3] * a[6];
+    inv[7] = a[0] * a[6] * a[11] - a[0] * a[7] * a[10] - a[4] * a[2] * a[11] + a[4] * a[3] * a[10] +
+             a[8] * a[2] * a[7] - a[8] * a[3] * a[6];
+    inv[11] = -a[0] * a[5] * a[11] + a[0] * a[7] * a[9] + a[4] * a[1] * a[11] - a[4] * a[3] * a[9] -
+              a[8] * a[1] * a[7] + a[8] * a[3] * a[5];
+    inv[15] = a[0] * a[5] * a[10] - a[0] * a[6] * a[9] - a[4] * a[1] * a[10] + a[4] * a[2] * a[9] +
+              a[8] * a[1] * a[6] - a[8] * a[2] * a[5];
+    const double det = a[0] * inv[0] + a[1] * inv[4] + a[2] * inv[8] + a[3] * inv[12];
+    if (!(std::fabs(det) > 1e-30) || !std::isfinite(det)) return false;
+    for (int i = 0; i < 16; ++i) inv[i] /= det;
+    return true;
+}
+
+bool unproject(const double inv[16], double x, double y, double z, vec3& out) {
+    const double c[4] = {x, y, z, 1.0};
+    double r[4];
+    for (int row = 0; row < 4; ++row)
+        r[row] = inv[row] * c[0] + inv[4 + row] * c[1] + inv[8 + row] * c[2] + inv[12 + row] * c[3];
+    if (!(std::fabs(r[3]) > 1e-30)) return false;
+    out = vec3{float(r[0] / r[3]), float(r[1] / r[3]), float(r[2] / r[3])};
+    return is_finite(out);
+}
+}  // namespace
+
+bool knife_from_screen(const float view_proj[16], const vec2* pts, uint32_t count, Knife& out) {
+    double inv[16];
+    if (!invert4(view_proj, inv)) return false;
+    Knife k;
+    for (uint32_t i = 0; i < count; ++i) {
+        vec3 n, f;
+        if (!unproject(inv, pts[i].x, pts[i].y, -1.0, n) || !unproject(inv, pts[i].x, pts[i].y, 1.0, f)) return false;
+        k.a.push_back(n);
+        k.b.push_back(f);
+    }
+    out = std::move(k);
+    return true;
+}
+
+}  // namespace tc

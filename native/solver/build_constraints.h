@@ -1,0 +1,110 @@
+// build_constraints.h - projective-dynamics constraint data of a ClothState
+// from its rest shape and topology: per-face stretch frames, per-edge bending
+// hinges, per-vertex lumped masses and the Jacobi diagonal. Cheap (one pass
+// over faces, edges and vertices), so it is simply redone after every cut.
+#pragma once
+
+#include "core/cloth_state.h"
+#include "core/params.h"
+#include "solver/element_math.h"
+
+namespace tc {
+
+template <class Ex>
+Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p) {
+    Memory& mem = ex.memory();
+    const uint32_t V = s.vertex_count, F = s.face_count, E = s.topo.edge_count;
+    Constraints c;
+    c.face_dinv = Array<float>(mem, 4 * size_t(F));
+    c.face_weight = Array<float>(mem, F);
+    c.face_area = Array<float>(mem, F);
+    c.hinge_k = Array<float>(mem, 4 * size_t(E));
+    c.hinge_opposite = Array<uint32_t>(mem, 2 * size_t(E));
+    c.hinge_rest = Array<float>(mem, E);
+    c.hinge_weight = Array<float>(mem, E);
+    c.mass = Array<float>(mem, V);
+    c.diag = Array<float>(mem, V);
+
+    const vec3* X = s.rest.data();
+    const uint32_t* faces = s.faces.data();
+    const uint32_t* edges = s.topo.edges.data();
+    const uint32_t* ef = s.topo.edge_faces.data();
+    const uint32_t* fe = s.topo.face_edges.data();
+    const uint32_t* coff = s.topo.corner_offsets.data();
+    const uint32_t* corners = s.topo.corners.data();
+    float* dinv = c.face_dinv.data();
+    float* fw = c.face_weight.data();
+    float* farea = c.face_area.data();
+    float* hk = c.hinge_k.data();
+    uint32_t* hopp = c.hinge_opposite.data();
+    float* hrest = c.hinge_rest.data();
+    float* hw = c.hinge_weight.data();
+    float* mass = c.mass.data();
+    float* diag = c.diag.data();
+    const float kstretch = p.stretch_stiffness, kbend = p.bend_stiffness, density = p.density;
+
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const float area =
+            triangle_rest_frame(X[faces[3 * f]], X[faces[3 * f + 1]], X[faces[3 * f + 2]], dinv + 4 * f);
+        farea[f] = area;
+        fw[f] = kstretch * area;
+    });
+
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        const uint32_t a = edges[2 * e], b = edges[2 * e + 1];
+        const uint32_t f0 = ef[2 * e], f1 = ef[2 * e + 1];
+        if (f1 == kNone) {
+            hk[4 * e] = hk[4 * e + 1] = hk[4 * e + 2] = hk[4 * e + 3] = 0.0f;
+            hopp[2 * e] = hopp[2 * e + 1] = kNone;
+            hrest[e] = 0.0f;
+            hw[e] = 0.0f;
+            return;
+        }
+        uint32_t o[2];
+        const uint32_t fs[2] = {f0, f1};
+        for (int i = 0; i < 2; ++i) {
+            const uint32_t* t = faces + 3 * fs[i];
+            o[i] = (t[0] != a && t[0] != b) ? t[0] : ((t[1] != a && t[1] != b) ? t[1] : t[2]);
+        }
+        float K[4];
+        const float area_sum = hinge_weights(X[a], X[b], X[o[0]], X[o[1]], K);
+        const vec3 q = X[a] * K[0] + X[b] * K[1] + X[o[0]] * K[2] + X[o[1]] * K[3];
+        for (int i = 0; i < 4; ++i) hk[4 * e + i] = K[i];
+        hopp[2 * e] = o[0];
+        hopp[2 * e + 1] = o[1];
+        hrest[e] = length(q);
+        hw[e] = area_sum > 0.0f ? kbend * 3.0f / area_sum : 0.0f;
+    });
+
+    // Per vertex: gather lumped mass and the diagonal over its corners. A
+    // hinge is counted once: through the opposite-vertex slot of the face
+    // holding the vertex, or, for an endpoint, through the edge's first face.
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        float m = 0.0f, d = 0.0f;
+        for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
+            const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
+            vec2 G[3];
+            triangle_gradients(dinv + 4 * f, G);
+            m += density * farea[f] / 3.0f;
+            d += fw[f] * (G[k].x * G[k].x + G[k].y * G[k].y);
+            for (uint32_t j = 0; j < 3; ++j) {
+                const uint32_t e = fe[3 * f + (k + j) % 3];
+                if (hw[e] == 0.0f) continue;
+                uint32_t slot;
+                if (j == 0) {
+                    slot = (ef[2 * e] == f) ? 2u : 3u;
+                } else {
+                    if (ef[2 * e] != f) continue;
+                    slot = (edges[2 * e] == v) ? 0u : 1u;
+                }
+                const float kk = hk[4 * e + slot];
+                d += hw[e] * kk * kk;
+            }
+        }
+        mass[v] = m;
+        diag[v] = d;
+    });
+    return c;
+}
+
+}  // namespace tc

@@ -1,0 +1,120 @@
+// element_math.h - per-element projective-dynamics math shared by the solver
+// kernels, the tests and the direct reference solver: the stretch operator of
+// a triangle, its projection onto clamped singular values, and the bending
+// hinge weights. Plain functions of their arguments, host and device.
+#pragma once
+
+#include "core/math.h"
+
+namespace tc {
+
+// Rest frame of a triangle: returns the inverse of its 2x2 edge matrix
+// (row-major, out_dinv[4]) and its area. Shapes: three rest positions in.
+TC_HD TC_INLINE float triangle_rest_frame(vec3 X0, vec3 X1, vec3 X2, float out_dinv[4]) {
+    const vec3 e1 = X1 - X0, e2 = X2 - X0;
+    const vec3 n = cross(e1, e2);
+    const float twice_area = length(n);
+    const float l1 = length(e1);
+    if (!(twice_area > 0.0f) || !(l1 > 0.0f)) {
+        out_dinv[0] = out_dinv[1] = out_dinv[2] = out_dinv[3] = 0.0f;
+        return 0.0f;
+    }
+    const vec3 u = e1 * (1.0f / l1);
+    const vec3 w = cross(n * (1.0f / twice_area), u);
+    // Dm = [[l1, e2.u], [0, e2.w]]
+    const float a = l1, b = dot(e2, u), d = dot(e2, w);
+    const float inv_det = 1.0f / (a * d);
+    out_dinv[0] = d * inv_det;
+    out_dinv[1] = -b * inv_det;
+    out_dinv[2] = 0.0f;
+    out_dinv[3] = a * inv_det;
+    return 0.5f * twice_area;
+}
+
+// Gradient rows G[j] (2-vectors) of the deformation F = sum_j x_j G[j]^T.
+TC_HD TC_INLINE void triangle_gradients(const float dinv[4], vec2 G[3]) {
+    G[1] = vec2{dinv[0], dinv[1]};
+    G[2] = vec2{dinv[2], dinv[3]};
+    G[0] = vec2{-(dinv[0] + dinv[2]), -(dinv[1] + dinv[3])};
+}
+
+// F (3x2, as two columns c0, c1) of the triangle's current positions.
+TC_HD TC_INLINE void deformation(const vec3 x[3], const vec2 G[3], vec3& c0, vec3& c1) {
+    c0 = x[0] * G[0].x + x[1] * G[1].x + x[2] * G[2].x;
+    c1 = x[0] * G[0].y + x[1] * G[1].y + x[2] * G[2].y;
+}
+
+// Projection of F = [c0 c1] onto deformations whose singular values lie in
+// [smin, smax]: P = U clamp(S) V^T, from the eigen-decomposition of F^T F.
+TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, vec3& p0, vec3& p1) {
+    const float a = dot(c0, c0), b = dot(c0, c1), c = dot(c1, c1);
+    const float half_tr = 0.5f * (a + c);
+    const float hd = 0.5f * (a - c);
+    const float disc = sqrtf(hd * hd + b * b);
+    const float l1 = half_tr + disc;
+    const float l2 = fmaxf(half_tr - disc, 0.0f);
+    // eigenvector of the larger eigenvalue
+    float vx, vy;
+    if (disc > 1e-20f) {
+        if (hd >= 0.0f) {
+            vx = hd + disc;
+            vy = b;
+        } else {
+            vx = b;
+            vy = disc - hd;
+        }
+        const float inv = 1.0f / sqrtf(vx * vx + vy * vy);
+        vx *= inv;
+        vy *= inv;
+    } else {
+        vx = 1.0f;
+        vy = 0.0f;
+    }
+    const float s1 = sqrtf(l1), s2 = sqrtf(l2);
+    // u1 = F v1 / s1; u2 = F v2 / s2 with v2 = (-vy, vx)
+    const vec3 f1 = c0 * vx + c1 * vy;
+    const vec3 f2 = c0 * (-vy) + c1 * vx;
+    vec3 u1, u2;
+    if (s1 > 1e-12f) {
+        u1 = f1 * (1.0f / s1);
+    } else {
+        u1 = vec3{1.0f, 0.0f, 0.0f};
+    }
+    if (s2 > 1e-6f * (s1 + 1e-30f) && s2 > 1e-12f) {
+        u2 = f2 * (1.0f / s2);
+    } else {
+        // collapsed triangle: any unit vector orthogonal to u1
+        const vec3 axis = (fabsf(u1.x) < 0.577f) ? vec3{1.0f, 0.0f, 0.0f}
+                          : (fabsf(u1.y) < 0.577f) ? vec3{0.0f, 1.0f, 0.0f}
+                                                   : vec3{0.0f, 0.0f, 1.0f};
+        const vec3 t = cross(u1, axis);
+        u2 = t * (1.0f / length(t));
+    }
+    const float t1 = clampf(s1, smin, smax), t2 = clampf(s2, smin, smax);
+    // P = t1 u1 v1^T + t2 u2 v2^T
+    p0 = u1 * (t1 * vx) + u2 * (t2 * -vy);
+    p1 = u1 * (t1 * vy) + u2 * (t2 * vx);
+}
+
+TC_HD TC_INLINE float cotangent(vec3 a, vec3 b) {
+    const float s = length(cross(a, b));
+    const float c = dot(a, b);
+    const float cot = c / fmaxf(s, 1e-20f);
+    return clampf(cot, -1e3f, 1e3f);
+}
+
+// Isometric bending hinge (Bergou et al. 2006) over edge x0-x1 with opposite
+// vertices x2 (first face) and x3 (second face): weights K[4] such that
+// sum K_i x_i is the discrete curvature vector; returns the two faces' area sum.
+TC_HD TC_INLINE float hinge_weights(vec3 x0, vec3 x1, vec3 x2, vec3 x3, float K[4]) {
+    const vec3 e0 = x1 - x0, e1 = x2 - x0, e2 = x3 - x0, e3 = x2 - x1, e4 = x3 - x1;
+    const float c01 = cotangent(e0, e1), c02 = cotangent(e0, e2);
+    const float c03 = cotangent(-e0, e3), c04 = cotangent(-e0, e4);
+    K[0] = c03 + c04;
+    K[1] = c01 + c02;
+    K[2] = -c01 - c03;
+    K[3] = -c02 - c04;
+    return 0.5f * (length(cross(e0, e1)) + length(cross(e0, e2)));
+}
+
+}  // namespace tc

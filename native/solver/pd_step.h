@@ -1,0 +1,234 @@
+// pd_step.h - one projective-dynamics time step (Bouaziz et al. 2014) solved by
+// Jacobi iterations with Chebyshev semi-iterative acceleration (Wang 2015).
+//
+// Each iteration is three element passes over the current iterate:
+//   faces  : stretch residual R_f = P(F_f) - F_f, P clamping singular values
+//   edges  : bending residual h_e = p(q_e) - q_e of the hinge's curvature q_e
+//   vertices: gather, Jacobi update x + r / diag, Chebyshev blend, colliders
+// Vertices gather from their own corners in a fixed order, so the result does
+// not depend on thread count or backend. Pinned vertices are held exactly.
+#pragma once
+
+#include "core/cloth_state.h"
+#include "core/error.h"
+#include "core/params.h"
+#include "solver/element_math.h"
+
+namespace tc {
+
+// Per-cloth work arrays of the step, kept between steps.
+struct StepScratch {
+    Array<vec3> s, x0, v0, xa, xb, xc;
+    Array<float> face_res;   // #F by 6
+    Array<float> hinge_res;  // #E by 3
+    Array<uint32_t> bad;     // #V divergence flags
+    void ensure(Memory& m, uint32_t V, uint32_t F, uint32_t E) {
+        if (s.size() != V) {
+            s = Array<vec3>(m, V);
+            x0 = Array<vec3>(m, V);
+            v0 = Array<vec3>(m, V);
+            xa = Array<vec3>(m, V);
+            xb = Array<vec3>(m, V);
+            xc = Array<vec3>(m, V);
+            bad = Array<uint32_t>(m, V);
+        }
+        if (face_res.size() != 6 * size_t(F)) face_res = Array<float>(m, 6 * size_t(F));
+        if (hinge_res.size() != 3 * size_t(E)) hinge_res = Array<float>(m, 3 * size_t(E));
+    }
+};
+
+struct Colliders {
+    const Sphere* spheres = nullptr;  // in the backend's memory
+    uint32_t sphere_count = 0;
+};
+
+TC_HD TC_INLINE vec3 collide(vec3 x, const SolverParams& p, const Colliders& col) {
+    if (p.ground_enabled && x.y < p.ground_height + p.collision_margin) x.y = p.ground_height + p.collision_margin;
+    for (uint32_t i = 0; i < col.sphere_count; ++i) {
+        const Sphere sp = col.spheres[i];
+        const vec3 d = x - sp.c;
+        const float r = sp.r + p.collision_margin;
+        const float l2 = dot(d, d);
+        if (l2 < r * r) {
+            const float l = sqrtf(l2);
+            x = l > 1e-12f ? sp.c + d * (r / l) : sp.c + vec3{0.0f, r, 0.0f};
+        }
+    }
+    return x;
+}
+
+// Chebyshev weight of iteration k (0-based) given the previous one.
+inline float chebyshev_omega(uint32_t k, uint32_t delay, float rho, float prev) {
+    if (rho <= 0.0f || k < delay) return 1.0f;
+    if (k == delay) return 2.0f / (2.0f - rho * rho);
+    return 4.0f / (4.0f - rho * rho * prev);
+}
+
+// Advances the state by dt. Throws TC_ERROR_DIVERGED (state restored) when a
+// position becomes non-finite or a speed exceeds p.max_speed.
+template <class Ex>
+void pd_step(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col) {
+    const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
+    w.ensure(ex.memory(), V, F, E);
+
+    vec3* x = st.x.data();
+    vec3* v = st.v.data();
+    const uint32_t* pinned = st.pinned.data();
+    const vec3* target = st.pin_target.data();
+    const vec3* force = st.force.data();
+    const uint32_t* faces = st.faces.data();
+    const uint32_t* edges = st.topo.edges.data();
+    const uint32_t* ef = st.topo.edge_faces.data();
+    const uint32_t* fe = st.topo.face_edges.data();
+    const uint32_t* coff = st.topo.corner_offsets.data();
+    const uint32_t* corners = st.topo.corners.data();
+    const float* dinv = st.con.face_dinv.data();
+    const float* fw = st.con.face_weight.data();
+    const float* hk = st.con.hinge_k.data();
+    const uint32_t* hopp = st.con.hinge_opposite.data();
+    const float* hrest = st.con.hinge_rest.data();
+    const float* hw = st.con.hinge_weight.data();
+    const float* mass = st.con.mass.data();
+    const float* diag = st.con.diag.data();
+    vec3* s = w.s.data();
+    vec3* x0 = w.x0.data();
+    vec3* v0 = w.v0.data();
+    float* fres = w.face_res.data();
+    float* hres = w.hinge_res.data();
+    uint32_t* bad = w.bad.data();
+    vec3* prev = w.xa.data();
+    vec3* cur = w.xb.data();
+    vec3* next = w.xc.data();
+    const float inv_dt2 = 1.0f / (dt * dt);
+
+    ex.for_each(V, [=] TC_HD(uint32_t i) {
+        x0[i] = x[i];
+        v0[i] = v[i];
+        vec3 si;
+        if (pinned[i]) {
+            si = target[i];
+        } else {
+            vec3 acc = p.gravity;
+            if (mass[i] > 0.0f) acc += force[i] * (1.0f / mass[i]);
+            si = collide(x[i] + v[i] * dt + acc * (dt * dt), p, col);
+        }
+        s[i] = si;
+        cur[i] = si;
+        prev[i] = si;
+    });
+
+    float omega = 1.0f;
+    for (uint32_t k = 0; k < p.iterations; ++k) {
+        omega = chebyshev_omega(k, p.chebyshev_delay, p.chebyshev_rho, omega);
+        const float om = omega, gamma = p.relaxation;
+        const vec3* xc = cur;
+        ex.for_each(F, [=] TC_HD(uint32_t f) {
+            vec2 G[3];
+            triangle_gradients(dinv + 4 * f, G);
+            const vec3 xs[3] = {xc[faces[3 * f]], xc[faces[3 * f + 1]], xc[faces[3 * f + 2]]};
+            vec3 c0, c1, p0, p1;
+            deformation(xs, G, c0, c1);
+            project_strain(c0, c1, p.strain_min, p.strain_max, p0, p1);
+            float* r = fres + 6 * f;
+            r[0] = p0.x - c0.x;
+            r[1] = p0.y - c0.y;
+            r[2] = p0.z - c0.z;
+            r[3] = p1.x - c1.x;
+            r[4] = p1.y - c1.y;
+            r[5] = p1.z - c1.z;
+        });
+        ex.for_each(E, [=] TC_HD(uint32_t e) {
+            float* h = hres + 3 * e;
+            if (hw[e] == 0.0f) {
+                h[0] = h[1] = h[2] = 0.0f;
+                return;
+            }
+            const vec3 q = xc[edges[2 * e]] * hk[4 * e] + xc[edges[2 * e + 1]] * hk[4 * e + 1] +
+                           xc[hopp[2 * e]] * hk[4 * e + 2] + xc[hopp[2 * e + 1]] * hk[4 * e + 3];
+            const float l = length(q);
+            // keep the rest curvature's length, along the current direction
+            const vec3 pr = l > 1e-12f ? q * (hrest[e] / l) : q;
+            h[0] = pr.x - q.x;
+            h[1] = pr.y - q.y;
+            h[2] = pr.z - q.z;
+        });
+        const vec3* xp = prev;
+        vec3* xn = next;
+        ex.for_each(V, [=] TC_HD(uint32_t i) {
+            if (pinned[i]) {
+                xn[i] = target[i];
+                return;
+            }
+            const float mi = mass[i] * inv_dt2;
+            vec3 r = (s[i] - xc[i]) * mi;
+            for (uint32_t n = coff[i]; n < coff[i + 1]; ++n) {
+                const uint32_t c = corners[n], f = c / 3, kk = c % 3;
+                vec2 G[3];
+                triangle_gradients(dinv + 4 * f, G);
+                const float* R = fres + 6 * f;
+                const float wf = fw[f];
+                r += vec3{R[0] * G[kk].x + R[3] * G[kk].y, R[1] * G[kk].x + R[4] * G[kk].y,
+                          R[2] * G[kk].x + R[5] * G[kk].y} *
+                     wf;
+                for (uint32_t j = 0; j < 3; ++j) {
+                    const uint32_t e = fe[3 * f + (kk + j) % 3];
+                    if (hw[e] == 0.0f) continue;
+                    uint32_t slot;
+                    if (j == 0) {
+                        slot = (ef[2 * e] == f) ? 2u : 3u;
+                    } else {
+                        if (ef[2 * e] != f) continue;
+                        slot = (edges[2 * e] == i) ? 0u : 1u;
+                    }
+                    const float* h = hres + 3 * e;
+                    r += vec3{h[0], h[1], h[2]} * (hw[e] * hk[4 * e + slot]);
+                }
+            }
+            const float d = mi + diag[i];
+            const vec3 jac = d > 0.0f ? xc[i] + r * (1.0f / d) : xc[i];
+            const vec3 blended = (jac - xc[i]) * (om * gamma) + (xc[i] - xp[i]) * om + xp[i];
+            xn[i] = collide(blended, p, col);
+        });
+        vec3* t = prev;
+        prev = cur;
+        cur = next;
+        next = t;
+    }
+
+    const vec3* xf = cur;
+    const float keep = powf(1.0f - p.damping, dt);
+    ex.for_each(V, [=] TC_HD(uint32_t i) {
+        const vec3 xi = xf[i];
+        vec3 vi = (xi - x0[i]) * (1.0f / dt) * keep;
+        if (pinned[i]) vi = vec3{0.0f, 0.0f, 0.0f};
+        const float reach = p.collision_margin * 1.01f;
+        if (p.ground_enabled && xi.y <= p.ground_height + reach) {
+            if (vi.y < 0.0f) vi.y = 0.0f;
+            vi.x *= 1.0f - p.friction;
+            vi.z *= 1.0f - p.friction;
+        }
+        for (uint32_t k = 0; k < col.sphere_count; ++k) {
+            const Sphere sp = col.spheres[k];
+            const vec3 d = xi - sp.c;
+            const float l = length(d);
+            if (l > 1e-12f && l <= sp.r + reach) {
+                const vec3 nrm = d * (1.0f / l);
+                const float vn = dot(vi, nrm);
+                const vec3 vt = vi - nrm * vn;
+                vi = vt * (1.0f - p.friction) + nrm * (vn > 0.0f ? vn : 0.0f);
+            }
+        }
+        x[i] = xi;
+        v[i] = vi;
+        bad[i] = (!is_finite(xi) || !is_finite(vi) || dot(vi, vi) > p.max_speed * p.max_speed) ? 1u : 0u;
+    });
+    if (ex.reduce_max(bad, V) != 0) {
+        st.x.copy_from(w.x0, V);
+        st.v.copy_from(w.v0, V);
+        ex.sync();
+        fail(TC_ERROR_DIVERGED, "the step diverged (a position became non-finite or a speed passed max_speed); "
+                                "the cloth was restored to its state before the step");
+    }
+}
+
+}  // namespace tc

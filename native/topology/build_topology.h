@@ -1,0 +1,144 @@
+// build_topology.h - Topology from #F by 3 face indices over #V vertices.
+//
+// Deterministic and sort-free: corners are bucketed per vertex by counting
+// (atomic counts, an exclusive scan for the offsets), then each vertex orders
+// its own short list. Edges are numbered by a scan over per-vertex counts of
+// unique neighbours with a larger index, which yields them sorted by (a, b)
+// whatever the thread count or backend.
+#pragma once
+
+#include "core/math.h"
+#include "core/topology.h"
+#include "exec/atomics.h"
+
+namespace tc {
+
+namespace topo_detail {
+TC_HD TC_INLINE void insertion_sort(uint32_t* a, uint32_t n) {
+    for (uint32_t i = 1; i < n; ++i) {
+        const uint32_t v = a[i];
+        uint32_t j = i;
+        while (j > 0 && a[j - 1] > v) {
+            a[j] = a[j - 1];
+            --j;
+        }
+        a[j] = v;
+    }
+}
+}  // namespace topo_detail
+
+template <class Ex>
+Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count) {
+    Memory& mem = ex.memory();
+    Topology t;
+    t.vertex_count = vertex_count;
+    t.face_count = face_count;
+    const uint32_t V = vertex_count, C = face_count * 3;
+
+    t.corner_offsets = Array<uint32_t>(mem, V + 1);
+    t.corners = Array<uint32_t>(mem, C);
+    t.face_edges = Array<uint32_t>(mem, C);
+    Array<uint32_t> cursor(mem, V + 1);
+    Array<uint32_t> cand(mem, 2 * size_t(C));
+
+    uint32_t* off = t.corner_offsets.data();
+    uint32_t* cur = cursor.data();
+    uint32_t* corners = t.corners.data();
+    uint32_t* cnd = cand.data();
+
+    cursor.set_zero();
+    ex.for_each(C, [=] TC_HD(uint32_t c) { atomic_add(&cur[faces[c]], 1u); });
+    ex.exclusive_scan(cur, off, V + 1);  // cur[V] is 0, so off[V] = C
+    t.corner_offsets.memory()->within(cur, off, (V + 1) * sizeof(uint32_t));
+    ex.for_each(C, [=] TC_HD(uint32_t c) { corners[atomic_add(&cur[faces[c]], 1u)] = c; });
+
+    // Per vertex: order its corners, gather larger neighbours, count unique ones.
+    uint32_t* ecount = cur;  // reuse: cur[v] is no longer needed
+    ex.for_each(V + 1, [=] TC_HD(uint32_t v) {
+        if (v == V) {
+            ecount[v] = 0;
+            return;
+        }
+        const uint32_t b = off[v], e = off[v + 1];
+        topo_detail::insertion_sort(corners + b, e - b);
+        uint32_t n = 0;
+        uint32_t* my = cnd + 2 * b;
+        for (uint32_t i = b; i < e; ++i) {
+            const uint32_t c = corners[i], f = c / 3, k = c % 3;
+            const uint32_t w1 = faces[f * 3 + (k + 1) % 3], w2 = faces[f * 3 + (k + 2) % 3];
+            if (w1 > v) my[n++] = w1;
+            if (w2 > v) my[n++] = w2;
+        }
+        topo_detail::insertion_sort(my, n);
+        uint32_t u = 0;
+        for (uint32_t i = 0; i < n; ++i)
+            if (i == 0 || my[i] != my[i - 1]) my[u++] = my[i];
+        for (uint32_t i = u; i < n; ++i) my[i] = kNone;
+        ecount[v] = u;
+    });
+    Array<uint32_t> eoff(mem, V + 1);
+    uint32_t* eo = eoff.data();
+    const uint32_t E = ex.exclusive_scan(ecount, eo, V + 1);
+    t.edge_count = E;
+    t.edges = Array<uint32_t>(mem, 2 * size_t(E));
+    t.edge_faces = Array<uint32_t>(mem, 2 * size_t(E));
+    uint32_t* edges = t.edges.data();
+    uint32_t* ef = t.edge_faces.data();
+    uint32_t* bad = cur;  // per-vertex count of bad edges, reuses ecount after the scan
+
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        const uint32_t b = off[v], e = off[v + 1];
+        const uint32_t* my = cnd + 2 * b;
+        const uint32_t n = eo[v + 1] - eo[v];
+        uint32_t nbad = 0;
+        for (uint32_t j = 0; j < n; ++j) {
+            const uint32_t w = my[j], id = eo[v] + j;
+            edges[2 * id] = v;
+            edges[2 * id + 1] = w;
+            uint32_t found = 0, f0 = kNone, f1 = kNone;
+            int dir0 = 0, dir1 = 0;
+            for (uint32_t i = b; i < e; ++i) {
+                const uint32_t c = corners[i], f = c / 3, k = c % 3;
+                const uint32_t nx = faces[f * 3 + (k + 1) % 3], pv = faces[f * 3 + (k + 2) % 3];
+                if (nx != w && pv != w) continue;
+                const int dir = (nx == w) ? 1 : -1;
+                if (found == 0) {
+                    f0 = f;
+                    dir0 = dir;
+                } else if (found == 1) {
+                    f1 = f;
+                    dir1 = dir;
+                }
+                ++found;
+            }
+            if (found > 2 || (found == 2 && dir0 == dir1)) ++nbad;
+            ef[2 * id] = f0;
+            ef[2 * id + 1] = f1;
+        }
+        bad[v] = nbad;
+    });
+    const uint32_t* edges_c = edges;
+    uint32_t* fe = t.face_edges.data();
+    ex.for_each(C, [=] TC_HD(uint32_t c) {
+        const uint32_t f = c / 3, k = c % 3;
+        uint32_t a = faces[f * 3 + (k + 1) % 3], b = faces[f * 3 + (k + 2) % 3];
+        if (a > b) {
+            const uint32_t s = a;
+            a = b;
+            b = s;
+        }
+        uint32_t lo = eo[a], hi = eo[a + 1];
+        while (lo < hi) {  // binary search among a's edges, sorted by the other end
+            const uint32_t mid = (lo + hi) / 2;
+            if (edges_c[2 * mid + 1] < b)
+                lo = mid + 1;
+            else
+                hi = mid;
+        }
+        fe[c] = lo;
+    });
+    t.bad_edges = ex.reduce_sum(bad, V);
+    return t;
+}
+
+}  // namespace tc
