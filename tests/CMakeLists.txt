@@ -1,1 +1,36 @@
-# placeholder
+# Test suites. Each suite picks its backend from the environment variable
+# TC_TEST_BACKEND ("cpu", the default, or "cuda"), so that the same suites run
+# on a machine without a GPU and on a real GPU (tests/gpu/run_gpu_tests.sh).
+
+# GoogleTest: the system's, or sources in TC_DEPS_DIR/googletest.
+find_package(GTest QUIET)
+if(NOT GTest_FOUND AND EXISTS ${TC_DEPS_DIR}/googletest/CMakeLists.txt)
+  set(INSTALL_GTEST OFF CACHE BOOL "" FORCE)
+  set(BUILD_GMOCK OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${TC_DEPS_DIR}/googletest ${CMAKE_BINARY_DIR}/googletest EXCLUDE_FROM_ALL)
+  add_library(GTest::gtest ALIAS gtest)
+  add_library(GTest::gtest_main ALIAS gtest_main)
+  set(GTest_FOUND TRUE)
+endif()
+
+find_path(TC_EIGEN_DIR Eigen/Sparse PATHS ${TC_DEPS_DIR}/eigen3 /usr/include/eigen3 NO_DEFAULT_PATH)
+find_path(TC_CATCH2_DIR catch2/catch.hpp PATHS ${TC_DEPS_DIR} /usr/include NO_DEFAULT_PATH)
+
+# The paper's scenes (irregular cloth meshes), beside the checkout by default.
+get_filename_component(TC_SCENES_DEFAULT ${CMAKE_SOURCE_DIR}/../shared/scenes ABSOLUTE)
+set(TC_SCENES_DIR ${TC_SCENES_DEFAULT} CACHE PATH "Folder with the scene meshes cloth_*.obj")
+
+if(GTest_FOUND AND TC_EIGEN_DIR)
+  add_subdirectory(native)
+  add_subdirectory(remesh)
+else()
+  message(WARNING "GoogleTest or Eigen not found: native tests are not built")
+endif()
+if(TC_CATCH2_DIR)
+  add_subdirectory(capi)
+else()
+  message(WARNING "Catch2 not found: C API tests are not built")
+endif()
+if(TC_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()

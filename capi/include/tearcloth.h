@@ -120,7 +120,7 @@ typedef struct tc_cloth_desc {
     float collision_margin;   /* thickness kept from colliders (m); default 0.005 */
     float max_speed;          /* velocities above this are a divergence (m/s); default 1000 */
     float cut_snap;           /* a crossing closer than this fraction of its edge to a node
-                                 passes through the node; [0, 0.45]; default 0.2 */
+                                 passes through the node; [0, 0.45]; default 0.1 */
     float cut_face_margin;    /* smallest barycentric coordinate of a CutPoint inside a
                                  face; [0, 0.3]; default 0.1 */
 } tc_cloth_desc;

@@ -29,7 +29,7 @@ struct SolverParams {
 };
 
 struct CutParams {
-    float snap = 0.2f;
+    float snap = 0.1f;
     float face_margin = 0.1f;
 };
 

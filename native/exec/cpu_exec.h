@@ -4,6 +4,7 @@
 #pragma once
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -113,6 +114,11 @@ public:
     }
     void sync() {}
 
+    // Phase timing: stamp(i) marks a point in the work; seconds(a, b) is the
+    // time between two stamps.
+    void stamp(int slot) { stamps_[slot] = std::chrono::steady_clock::now(); }
+    double seconds(int a, int b) { return std::chrono::duration<double>(stamps_[b] - stamps_[a]).count(); }
+
 private:
     template <class F>
     void run_chunks(int chunks, const F& f) {
@@ -128,6 +134,7 @@ private:
 
     int threads_;
     HostMemory mem_;
+    std::chrono::steady_clock::time_point stamps_[16];
 };
 
 }  // namespace tc

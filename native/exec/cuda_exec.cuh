@@ -75,6 +75,8 @@ public:
         if (scratch_) cudaFree(scratch_);
         if (scalars_) cudaFree(scalars_);
         if (pinned_) cudaFreeHost(pinned_);
+        for (cudaEvent_t e : events_)
+            if (e) cudaEventDestroy(e);
     }
     CudaExec(const CudaExec&) = delete;
     CudaExec& operator=(const CudaExec&) = delete;
@@ -133,6 +135,19 @@ public:
     }
     void sync() { TC_CUDA(cudaStreamSynchronize(stream_)); }
 
+    // Phase timing with events on the stream: stamp(i) records, seconds(a, b)
+    // waits for b and returns the device time between the two.
+    void stamp(int slot) {
+        if (!events_[slot]) TC_CUDA(cudaEventCreate(&events_[slot]));
+        TC_CUDA(cudaEventRecord(events_[slot], stream_));
+    }
+    double seconds(int a, int b) {
+        TC_CUDA(cudaEventSynchronize(events_[b]));
+        float ms = 0.0f;
+        TC_CUDA(cudaEventElapsedTime(&ms, events_[a], events_[b]));
+        return ms * 1e-3;
+    }
+
 private:
     void* scratch(size_t bytes) {
         if (bytes > scratch_bytes_) {
@@ -157,6 +172,7 @@ private:
     size_t scratch_bytes_ = 0;
     uint32_t* scalars_ = nullptr;
     void* pinned_ = nullptr;
+    cudaEvent_t events_[16] = {};
 };
 
 }  // namespace tc

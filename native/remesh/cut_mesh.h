@@ -1,9 +1,24 @@
-// cut_mesh.h - the cut pipeline (placeholder until the remesh stages land).
+// cut_mesh.h - a cut from start to commit, the stages in order:
+//   edge_crossings -> face_cutinfo -> edge_cut_bits -> refine_mesh (counts,
+//   scans, new nodes, new faces) -> build_topology of the refined mesh ->
+//   node_wedges (node mapping) -> final attributes -> topology and
+//   constraint rebuild.
+// Everything stays in the backend's memory; only counts come back to the host
+// to size the next arrays. The input state is only read: the caller swaps in
+// the result, so a failure anywhere (bad input, out of memory) changes nothing.
 #pragma once
+
+#include <cmath>
 
 #include "core/cloth.h"
 #include "core/cloth_state.h"
+#include "remesh/edge_crossings.h"
+#include "remesh/face_cutinfo.h"
 #include "remesh/knife.h"
+#include "remesh/node_wedges.h"
+#include "remesh/refine_mesh.h"
+#include "solver/build_constraints.h"
+#include "topology/build_topology.h"
 
 namespace tc {
 
@@ -12,9 +27,114 @@ struct CutResult {
     ClothState state;
 };
 
+// Segments whose crossings with a face put a CutPoint inside it: the knife's
+// two ends, the ribbon lines where the knife turns, and its two rails (the
+// depth limits of the blade).
+void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3>& q);
+
 template <class Ex>
-CutResult cut_mesh(Ex&, const ClothState&, const Knife&, bool, const CutParams&, const SolverParams&, CutTimings&) {
-    return CutResult{};
+CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_space, const CutParams& cp,
+                   const SolverParams& sp, CutTimings& tm) {
+    Memory& mem = ex.memory();
+    const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
+    CutResult res;
+    ex.stamp(0);
+
+    Array<vec3> ka = make_array(mem, knife.a), kb = make_array(mem, knife.b);
+    std::vector<vec3> hp, hq;
+    knife_inner_segments(knife, hp, hq);
+    Array<vec3> sp_arr = make_array(mem, hp), sq_arr = make_array(mem, hq);
+    const vec3* pos = rest_space ? st.rest.data() : st.x.data();
+    // Below a hair's breadth a crossing must snap, or it would make a
+    // zero-length edge; the face margin likewise keeps face CutPoints inside.
+    const float snap = fmaxf(cp.snap, 1e-3f);
+    const float margin = fminf(fmaxf(cp.face_margin, 0.01f), 0.3f);
+
+    Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, F + 1);
+    Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
+    edge_crossings(ex, E, st.topo.edges.data(), pos, KnifeView{ka.data(), kb.data(), knife.size()}, snap, est.data(),
+                   et.data());
+    ex.stamp(1);
+    face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), est.data(), et.data(), pos,
+                 SegmentsView{sp_arr.data(), sq_arr.data(), static_cast<uint32_t>(hp.size())}, margin, code.data(),
+                 fbary.data());
+    edge_cut_bits(ex, E, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(),
+                  code.data(), ebits.data());
+    Array<uint32_t> cutflag(mem, F);
+    uint32_t* cf = cutflag.data();
+    const uint32_t* cd = code.data();
+    ex.for_each(F, [=] TC_HD(uint32_t f) { cf[f] = FaceCode::is_cut(cd[f]) ? 1u : 0u; });
+    const uint32_t faces_cut = ex.reduce_sum(cf, F);
+    ex.stamp(2);
+    if (faces_cut == 0) {
+        tm = CutTimings{};
+        tm.crossings = ex.seconds(0, 1);
+        tm.cutinfo = ex.seconds(1, 2);
+        tm.total = ex.seconds(0, 2);
+        return res;  // the knife missed: nothing changes
+    }
+
+    const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
+    RefinedMesh rm = refine_mesh(ex, st, ci);
+    ex.stamp(3);
+    Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count);
+    ex.stamp(4);
+    WedgeMap wm = node_wedges(ex, V, rm, rt);
+    ex.stamp(5);
+
+    // final vertex attributes: each copies the refined vertex it came from;
+    // a pull force stays on the original vertex only, pins on every copy
+    ClothState out;
+    const uint32_t NV = wm.vertex_count;
+    out.vertex_count = NV;
+    out.face_count = rm.face_count;
+    out.x = Array<vec3>(mem, NV);
+    out.v = Array<vec3>(mem, NV);
+    out.rest = Array<vec3>(mem, NV);
+    out.uv = Array<vec2>(mem, NV);
+    out.pinned = Array<uint32_t>(mem, NV);
+    out.pin_target = Array<vec3>(mem, NV);
+    out.force = Array<vec3>(mem, NV);
+    {
+        const uint32_t* src = wm.source.data();
+        const uint32_t* orig = wm.is_original.data();
+        const vec3 *rx = rm.x.data(), *rv = rm.v.data(), *rr = rm.rest.data(), *rtg = rm.pin_target.data(),
+                   *rf = rm.force.data();
+        const vec2* ruv = rm.uv.data();
+        const uint32_t* rpin = rm.pinned.data();
+        vec3 *ox = out.x.data(), *ov = out.v.data(), *orr = out.rest.data(), *otg = out.pin_target.data(),
+             *of = out.force.data();
+        vec2* ouv = out.uv.data();
+        uint32_t* opin = out.pinned.data();
+        ex.for_each(NV, [=] TC_HD(uint32_t i) {
+            const uint32_t s = src[i];
+            ox[i] = rx[s];
+            ov[i] = rv[s];
+            orr[i] = rr[s];
+            ouv[i] = ruv[s];
+            opin[i] = rpin[s];
+            otg[i] = rtg[s];
+            of[i] = orig[i] ? rf[s] : vec3{0.0f, 0.0f, 0.0f};
+        });
+    }
+    out.faces = std::move(wm.faces);
+    ex.stamp(6);
+    out.topo = build_topology(ex, NV, out.faces.data(), out.face_count);
+    out.con = build_constraints(ex, out, sp);
+    ex.stamp(7);
+
+    tm.crossings = ex.seconds(0, 1);
+    tm.cutinfo = ex.seconds(1, 2);
+    tm.counts_scans = 0;
+    tm.new_faces = ex.seconds(2, 3);  // counts, scans, new nodes and new faces
+    tm.new_nodes = 0;
+    tm.mapping = ex.seconds(3, 5);  // refined topology and wedges
+    tm.rebuild = ex.seconds(5, 7);
+    tm.total = ex.seconds(0, 7);
+
+    res.faces_cut = faces_cut;
+    res.state = std::move(out);
+    return res;
 }
 
 }  // namespace tc

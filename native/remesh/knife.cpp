@@ -85,3 +85,36 @@ bool knife_from_screen(const float view_proj[16], const vec2* pts, uint32_t coun
 }
 
 }  // namespace tc
+
+#include "remesh/cut_mesh.h"
+
+namespace tc {
+
+void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3>& q) {
+    const uint32_t n = k.size();
+    p.clear();
+    q.clear();
+    if (n < 2) return;
+    auto line = [&](uint32_t j) {
+        p.push_back(k.a[j]);
+        q.push_back(k.b[j]);
+    };
+    auto normal = [&](uint32_t j) {
+        const vec3 d = (k.a[j + 1] + k.b[j + 1]) * 0.5f - (k.a[j] + k.b[j]) * 0.5f;
+        const vec3 c = cross(k.b[j] - k.a[j], d);
+        const float l = length(c);
+        return l > 0.0f ? c * (1.0f / l) : c;
+    };
+    line(0);
+    for (uint32_t j = 1; j + 1 < n; ++j)
+        if (dot(normal(j - 1), normal(j)) < 0.99996f) line(j);  // turns by more than about half a degree
+    line(n - 1);
+    for (uint32_t j = 0; j + 1 < n; ++j) {
+        p.push_back(k.a[j]);
+        q.push_back(k.a[j + 1]);
+        p.push_back(k.b[j]);
+        q.push_back(k.b[j + 1]);
+    }
+}
+
+}  // namespace tc

@@ -1,0 +1,55 @@
+// edge_crossings.h - stage 1 of a cut, one thread per edge: where the knife's
+// surface crosses the edge. Several crossings are averaged into the edge's one
+// CutPoint (paper 3.1); a crossing within `snap` of a node passes through the
+// node instead, so no sliver is made.
+//
+// In:  #E by 2 edges, #V positions (current or rest), #Q knife quads as
+//      ribbon points a[0..Q], b[0..Q].
+// Out: #E status (kEdge*), #E parameter t from the lower node.
+#pragma once
+
+#include "core/math.h"
+#include "remesh/cut_codes.h"
+#include "remesh/segment_triangle.h"
+
+namespace tc {
+
+struct KnifeView {
+    const vec3* a;
+    const vec3* b;
+    uint32_t points;  // ribbon points; quads = points - 1
+};
+
+template <class Ex>
+void edge_crossings(Ex& ex, uint32_t E, const uint32_t* edges, const vec3* pos, KnifeView knife, float snap,
+                    uint32_t* status, float* param) {
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        const vec3 p = pos[edges[2 * e]], q = pos[edges[2 * e + 1]];
+        float sum = 0.0f;
+        uint32_t hits = 0;
+        for (uint32_t j = 0; j + 1 < knife.points; ++j) {
+            const vec3 a0 = knife.a[j], b0 = knife.b[j], a1 = knife.a[j + 1], b1 = knife.b[j + 1];
+            float t, u, v;
+            // The two triangles of the quad share the diagonal a0-b1; a crossing
+            // on it is seen twice and averages to itself.
+            if (segment_triangle(p, q, a0, b0, b1, t, u, v)) {
+                sum += t;
+                ++hits;
+            }
+            if (segment_triangle(p, q, a0, b1, a1, t, u, v)) {
+                sum += t;
+                ++hits;
+            }
+        }
+        uint32_t st = kEdgeUncut;
+        float t = 0.0f;
+        if (hits) {
+            t = sum / float(hits);
+            st = t < snap ? kEdgeSnapLo : (t > 1.0f - snap ? kEdgeSnapHi : kEdgeCutPoint);
+        }
+        status[e] = st;
+        param[e] = t;
+    });
+}
+
+}  // namespace tc

@@ -1,0 +1,139 @@
+// face_cutinfo.h - stage 2 of a cut, one thread per face: its ports (edge
+// CutPoints and nodes the knife passes through, read from its edges), the
+// knife's tips, turns and depth limits inside it, and from these its CutEdges
+// as a FaceCode (cut_codes.h). Then one thread per edge ORs the votes of its
+// two faces into the edge's cut bits.
+//
+// In:  #F by 3 faces, #F by 3 face edges, #E by 2 edges, #E status from
+//      edge_crossings, #V positions, knife segments (tips, turns, rails).
+// Out: #F codes, #F by 3 barycentric coordinates of the face CutPoint.
+#pragma once
+
+#include "core/math.h"
+#include "remesh/cut_codes.h"
+#include "remesh/segment_triangle.h"
+
+namespace tc {
+
+struct SegmentsView {
+    const vec3* p;
+    const vec3* q;
+    uint32_t count;
+};
+
+TC_HD TC_INLINE uint32_t popcount3(uint32_t m) { return (m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u); }
+
+template <class Ex>
+void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
+                  const uint32_t* status, const float* param, const vec3* pos, SegmentsView segs, float margin,
+                  uint32_t* codes, float* bary) {
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
+        uint32_t cps = 0, nodes = 0;
+        float pb[3] = {0.0f, 0.0f, 0.0f};  // sum of port positions, barycentric
+        for (uint32_t k = 0; k < 3; ++k) {
+            const uint32_t e = face_edges[3 * f + k];
+            const uint32_t st = status[e];
+            if (st == kEdgeCutPoint) {
+                cps |= 1u << k;
+                // local position: t from the edge's lower node
+                const uint32_t lo = edges[2 * e];
+                const uint32_t ka = (k + 1) % 3, kb = (k + 2) % 3;
+                const float t = param[e];
+                const float wa = (n[ka] == lo) ? 1.0f - t : t;
+                pb[ka] += wa;
+                pb[kb] += 1.0f - wa;
+            } else if (st == kEdgeSnapLo || st == kEdgeSnapHi) {
+                const uint32_t node = edges[2 * e + (st == kEdgeSnapLo ? 0 : 1)];
+                for (uint32_t m = 0; m < 3; ++m)
+                    if (n[m] == node) nodes |= 1u << m;
+            }
+        }
+        for (uint32_t m = 0; m < 3; ++m)
+            if ((nodes >> m) & 1u) pb[m] += 1.0f;
+        const uint32_t ports = popcount3(cps) + popcount3(nodes);
+
+        // tips, turns and depth limits of the knife inside the face
+        const vec3 A = pos[n[0]], B = pos[n[1]], C = pos[n[2]];
+        float ib[3] = {0.0f, 0.0f, 0.0f};
+        uint32_t inner = 0;
+        for (uint32_t i = 0; i < segs.count; ++i) {
+            float t, u, v;
+            if (segment_triangle(segs.p[i], segs.q[i], A, B, C, t, u, v)) {
+                ib[0] += 1.0f - u - v;
+                ib[1] += u;
+                ib[2] += v;
+                ++inner;
+            }
+        }
+
+        uint32_t code = cps;
+        float fb[3] = {0.0f, 0.0f, 0.0f};
+        if (ports >= 1 && (inner > 0 || ports >= 3)) {
+            code |= 8u | (nodes << 4);
+            if (inner > 0) {
+                for (int i = 0; i < 3; ++i) fb[i] = ib[i] / float(inner);
+            } else {
+                for (int i = 0; i < 3; ++i) fb[i] = 0.5f * pb[i] / float(ports) + 0.5f / 3.0f;
+            }
+            // keep the CutPoint at least `margin` (barycentric) inside the face
+            float c[3], s = 0.0f;
+            for (int i = 0; i < 3; ++i) {
+                c[i] = fmaxf(fb[i] - margin, 0.0f);
+                s += c[i];
+            }
+            for (int i = 0; i < 3; ++i) fb[i] = s > 0.0f ? margin + (1.0f - 3.0f * margin) * c[i] / s : 1.0f / 3.0f;
+        } else if (ports == 2) {
+            if (popcount3(cps) == 2) {
+                const uint32_t k = (~cps) & 7u;  // the edge without CutPoint
+                const uint32_t kk = (k == 1u) ? 0u : (k == 2u ? 1u : 2u);
+                code |= (1u + kk) << 7;
+            } else if (popcount3(cps) == 1) {
+                const uint32_t k = (cps == 1u) ? 0u : (cps == 2u ? 1u : 2u);
+                const uint32_t m = (nodes == 1u) ? 0u : (nodes == 2u ? 1u : 2u);
+                if (m == k) {
+                    code |= (4u + k) << 7;  // edge-node CutEdge
+                } else {
+                    // the knife runs along Ek from Nm to its CutPoint
+                    code |= (m == (k + 1) % 3 ? 1u : 2u) << (10 + 2 * k);
+                }
+            } else {
+                const uint32_t k = (~nodes) & 7u;  // two nodes: the edge between them
+                const uint32_t kk = (k == 1u) ? 0u : (k == 2u ? 1u : 2u);
+                code |= 3u << (10 + 2 * kk);
+            }
+        }
+        codes[f] = code;
+        bary[3 * f] = fb[0];
+        bary[3 * f + 1] = fb[1];
+        bary[3 * f + 2] = fb[2];
+    });
+}
+
+// One thread per edge: its cut bits (kEdgeCut*), lo -> hi, from its faces'
+// votes. A boundary edge has nothing to separate and stays uncut.
+template <class Ex>
+void edge_cut_bits(Ex& ex, uint32_t E, const uint32_t* edges, const uint32_t* edge_faces, const uint32_t* faces,
+                   const uint32_t* face_edges, const uint32_t* codes, uint32_t* bits) {
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        uint32_t b = 0;
+        const uint32_t f1 = edge_faces[2 * e + 1];
+        if (f1 != 0xffffffffu) {
+            const uint32_t lo = edges[2 * e];
+            for (uint32_t s = 0; s < 2; ++s) {
+                const uint32_t f = edge_faces[2 * e + s];
+                for (uint32_t k = 0; k < 3; ++k) {
+                    if (face_edges[3 * f + k] != e) continue;
+                    const uint32_t v = FaceCode::votes(codes[f], k);
+                    // vote bit 0 is the part at N(k+1)
+                    const bool lo_first = faces[3 * f + (k + 1) % 3] == lo;
+                    if (v & 1u) b |= lo_first ? kEdgeCutLoPart : kEdgeCutHiPart;
+                    if (v & 2u) b |= lo_first ? kEdgeCutHiPart : kEdgeCutLoPart;
+                }
+            }
+        }
+        bits[e] = b;
+    });
+}
+
+}  // namespace tc

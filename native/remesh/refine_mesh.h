@@ -1,0 +1,164 @@
+// refine_mesh.h - stage 3 of a cut: the refined, still connected mesh. Every
+// edge and face CutPoint becomes a vertex and every face is split by its
+// pattern; exclusive prefix sums over per-element counts place each new vertex
+// and face (paper 3.2, 3.3), so the order is the same on every backend.
+//
+// Refined vertex ids: the old #V nodes, then one per edge CutPoint in edge
+// order, then one per face CutPoint in face order. Sub-faces follow their
+// parent's order.
+#pragma once
+
+#include "core/cloth_state.h"
+#include "remesh/face_split.h"
+
+namespace tc {
+
+struct RefinedMesh {
+    uint32_t vertex_count = 0, face_count = 0;
+    Array<vec3> x, v, rest;
+    Array<vec2> uv;
+    Array<uint32_t> pinned;
+    Array<vec3> pin_target, force;
+    Array<uint32_t> faces;     // #F' by 3
+    Array<uint32_t> side_cut;  // #F' 3-bit masks: side opposite corner j is a CutEdge
+};
+
+// Per-element inputs of the refinement (stage 1 and 2 outputs).
+struct CutInfo {
+    const uint32_t* edge_status;  // #E
+    const float* edge_t;          // #E
+    const uint32_t* edge_bits;    // #E
+    const uint32_t* face_code;    // #F
+    const float* face_bary;       // #F by 3
+};
+
+template <class Ex>
+RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
+    Memory& mem = ex.memory();
+    const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
+    Array<uint32_t> ecp(mem, E + 1), fcp(mem, F + 1), nsub(mem, F + 1);
+    uint32_t* ecp_i = ecp.data();
+    uint32_t* fcp_i = fcp.data();
+    uint32_t* sub_i = nsub.data();
+    const uint32_t* est = ci.edge_status;
+    const uint32_t* code = ci.face_code;
+    ex.for_each(E + 1, [=] TC_HD(uint32_t e) { ecp_i[e] = (e < E && est[e] == kEdgeCutPoint) ? 1u : 0u; });
+    ex.for_each(F + 1, [=] TC_HD(uint32_t f) {
+        if (f == F) {
+            fcp_i[f] = sub_i[f] = 0;
+            return;
+        }
+        FaceSplit s;
+        split_face(code[f], s);
+        fcp_i[f] = FaceCode::face_cp(code[f]) ? 1u : 0u;
+        sub_i[f] = s.count;
+    });
+    const uint32_t n_ecp = ex.exclusive_scan(ecp_i, ecp_i, E + 1);
+    const uint32_t n_fcp = ex.exclusive_scan(fcp_i, fcp_i, F + 1);
+    const uint32_t n_sub = ex.exclusive_scan(sub_i, sub_i, F + 1);
+
+    RefinedMesh r;
+    const uint32_t R = V + n_ecp + n_fcp;
+    r.vertex_count = R;
+    r.face_count = n_sub;
+    r.x = Array<vec3>(mem, R);
+    r.v = Array<vec3>(mem, R);
+    r.rest = Array<vec3>(mem, R);
+    r.uv = Array<vec2>(mem, R);
+    r.pinned = Array<uint32_t>(mem, R);
+    r.pin_target = Array<vec3>(mem, R);
+    r.force = Array<vec3>(mem, R);
+    r.faces = Array<uint32_t>(mem, 3 * size_t(n_sub));
+    r.side_cut = Array<uint32_t>(mem, n_sub);
+    r.x.copy_from(st.x, V);
+    r.v.copy_from(st.v, V);
+    r.rest.copy_from(st.rest, V);
+    r.uv.copy_from(st.uv, V);
+    r.pinned.copy_from(st.pinned, V);
+    r.pin_target.copy_from(st.pin_target, V);
+    r.force.copy_from(st.force, V);
+
+    vec3* rx = r.x.data();
+    vec3* rv = r.v.data();
+    vec3* rr = r.rest.data();
+    vec2* ruv = r.uv.data();
+    uint32_t* rpin = r.pinned.data();
+    vec3* rtg = r.pin_target.data();
+    vec3* rf = r.force.data();
+    const vec3* x = st.x.data();
+    const vec3* v = st.v.data();
+    const vec3* X = st.rest.data();
+    const vec2* uv = st.uv.data();
+    const uint32_t* edges = st.topo.edges.data();
+    const uint32_t* faces = st.faces.data();
+    const uint32_t* fe = st.topo.face_edges.data();
+    const float* et = ci.edge_t;
+    const float* fb = ci.face_bary;
+    const uint32_t* ebits = ci.edge_bits;
+
+    // new nodes: attributes interpolated along the edge or inside the face
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        if (est[e] != kEdgeCutPoint) return;
+        const uint32_t i = V + ecp_i[e], a = edges[2 * e], b = edges[2 * e + 1];
+        const float t = et[e];
+        rx[i] = lerp(x[a], x[b], t);
+        rv[i] = lerp(v[a], v[b], t);
+        rr[i] = lerp(X[a], X[b], t);
+        ruv[i] = lerp(uv[a], uv[b], t);
+        rpin[i] = 0;
+        rtg[i] = vec3{0.0f, 0.0f, 0.0f};
+        rf[i] = vec3{0.0f, 0.0f, 0.0f};
+    });
+    const uint32_t fcp_base = V + n_ecp;
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        if (!FaceCode::face_cp(code[f])) return;
+        const uint32_t i = fcp_base + fcp_i[f];
+        const uint32_t a = faces[3 * f], b = faces[3 * f + 1], c = faces[3 * f + 2];
+        const float w0 = fb[3 * f], w1 = fb[3 * f + 1], w2 = fb[3 * f + 2];
+        rx[i] = x[a] * w0 + x[b] * w1 + x[c] * w2;
+        rv[i] = v[a] * w0 + v[b] * w1 + v[c] * w2;
+        rr[i] = X[a] * w0 + X[b] * w1 + X[c] * w2;
+        ruv[i] = uv[a] * w0 + uv[b] * w1 + uv[c] * w2;
+        rpin[i] = 0;
+        rtg[i] = vec3{0.0f, 0.0f, 0.0f};
+        rf[i] = vec3{0.0f, 0.0f, 0.0f};
+    });
+
+    // new faces: each face writes its pattern at its scanned offset
+    uint32_t* sf = r.faces.data();
+    uint32_t* scut = r.side_cut.data();
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        FaceSplit s;
+        split_face(code[f], s);
+        uint32_t ids[7];
+        for (uint32_t k = 0; k < 3; ++k) {
+            ids[k] = faces[3 * f + k];
+            ids[3 + k] = V + ecp_i[fe[3 * f + k]];  // meaningful only where the edge has a CutPoint
+        }
+        ids[6] = fcp_base + fcp_i[f];
+        for (uint32_t i = 0; i < s.count; ++i) {
+            const uint32_t o = sub_i[f] + i;
+            uint32_t m = s.cut[i];
+            for (uint32_t j = 0; j < 3; ++j) {
+                sf[3 * o + j] = ids[s.tri[i][j]];
+                uint32_t k, part;
+                if (!side_on_edge(s.tri[i][(j + 1) % 3], s.tri[i][(j + 2) % 3], k, part)) continue;
+                const uint32_t e = fe[3 * f + k];
+                const uint32_t bits = ebits[e];
+                bool cut;
+                if (part == 3u) {
+                    cut = bits == 3u;
+                } else {
+                    const bool lo_first = faces[3 * f + (k + 1) % 3] == edges[2 * e];
+                    const uint32_t want = (part == 1u) == lo_first ? kEdgeCutLoPart : kEdgeCutHiPart;
+                    cut = (bits & want) != 0;
+                }
+                if (cut) m |= 1u << j;
+            }
+            scut[o] = m;
+        }
+    });
+    return r;
+}
+
+}  // namespace tc

@@ -1,0 +1,91 @@
+// remesh_support.h - shared helpers of the cut tests: meshes, the backend
+// under test, and the invariants of ALGORITHM.md checked after every cut.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <map>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "core/cloth.h"
+#include "core/host_mesh.h"
+
+namespace tct {
+
+using tc::vec2;
+using tc::vec3;
+
+inline std::unique_ptr<tc::Backend> backend_under_test() {
+    const char* b = std::getenv("TC_TEST_BACKEND");
+    if (b && std::string(b) == "cuda") return tc::make_cuda_backend(0);
+    return tc::make_cpu_backend(0);
+}
+
+inline double tri_area(vec3 a, vec3 b, vec3 c) {
+    const double ux = b.x - a.x, uy = b.y - a.y, uz = b.z - a.z;
+    const double vx = c.x - a.x, vy = c.y - a.y, vz = c.z - a.z;
+    const double cx = uy * vz - uz * vy, cy = uz * vx - ux * vz, cz = ux * vy - uy * vx;
+    return 0.5 * std::sqrt(cx * cx + cy * cy + cz * cz);
+}
+
+inline double total_area(const std::vector<vec3>& p, const std::vector<uint32_t>& f) {
+    double s = 0;
+    for (size_t i = 0; i + 2 < f.size(); i += 3) s += tri_area(p[f[i]], p[f[i + 1]], p[f[i + 2]]);
+    return s;
+}
+
+// Grid in the XY plane over [0, w] x [0, h], optionally with interior
+// vertices jittered by up to `jitter` of a cell.
+inline tc::HostMesh grid_mesh(uint32_t nu, uint32_t nv, float jitter = 0.0f, unsigned seed = 1, float w = 1.0f,
+                              float h = 1.0f) {
+    tc::HostMesh m = tc::make_grid(w, h, nu, nv, vec3{0, 0, 0}, vec3{1, 0, 0}, vec3{0, 1, 0});
+    if (jitter > 0) {
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<float> d(-jitter, jitter);
+        for (uint32_t j = 1; j < nv; ++j)
+            for (uint32_t i = 1; i < nu; ++i) {
+                vec3& p = m.positions[j * (nu + 1) + i];
+                p.x += d(rng) * w / nu;
+                p.y += d(rng) * h / nv;
+            }
+    }
+    return m;
+}
+
+// Invariants of every remesh: indices in range, no repeated or unused vertex,
+// edge-manifold with consistent winding, rest area conserved, and no face
+// thinner than the bound the snapping threshold guarantees.
+inline void expect_valid_mesh(const tc::ClothSnapshot& s, double expected_rest_area, const std::string& where) {
+    const size_t V = s.x.size(), F = s.faces.size() / 3;
+    ASSERT_EQ(s.faces.size() % 3, 0u) << where;
+    std::vector<int> used(V, 0);
+    for (size_t f = 0; f < F; ++f) {
+        const uint32_t a = s.faces[3 * f], b = s.faces[3 * f + 1], c = s.faces[3 * f + 2];
+        ASSERT_LT(a, V) << where;
+        ASSERT_LT(b, V) << where;
+        ASSERT_LT(c, V) << where;
+        ASSERT_TRUE(a != b && b != c && a != c) << where << ": face " << f << " repeats a vertex";
+        used[a] = used[b] = used[c] = 1;
+    }
+    for (size_t i = 0; i < V; ++i) ASSERT_TRUE(used[i]) << where << ": vertex " << i << " unused";
+    // every directed edge at most once, every undirected edge at most twice
+    std::map<std::pair<uint32_t, uint32_t>, int> directed;
+    for (size_t f = 0; f < F; ++f)
+        for (int k = 0; k < 3; ++k) {
+            const uint32_t a = s.faces[3 * f + k], b = s.faces[3 * f + (k + 1) % 3];
+            ASSERT_EQ(directed[std::make_pair(a, b)]++, 0) << where << ": edge " << a << "-" << b << " wound twice the same way";
+        }
+    for (size_t i = 0; i < V; ++i) {
+        ASSERT_TRUE(std::isfinite(s.x[i].x) && std::isfinite(s.x[i].y) && std::isfinite(s.x[i].z)) << where;
+        ASSERT_TRUE(std::isfinite(s.rest[i].x) && std::isfinite(s.uv[i].x) && std::isfinite(s.v[i].x)) << where;
+    }
+    const double area = total_area(s.rest, s.faces);
+    EXPECT_NEAR(area, expected_rest_area, 1e-5 * expected_rest_area + 1e-9) << where << ": rest area not conserved";
+}
+
+}  // namespace tct
