@@ -39,13 +39,14 @@ if(NOT TC_WITH_CUDA STREQUAL "OFF")
 endif()
 message(STATUS "tearcloth: CUDA backend ${TC_HAVE_CUDA} (${TC_CUDA_ARCHITECTURES})")
 
-find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(Threads REQUIRED)
 
 # ---------------------------------------------------------------- library
 # One set of objects builds both the shared plugin (which exports only the C
 # API) and a static archive that the native tests link to reach internals.
 set(TC_NATIVE_SOURCES
   native/core/host_mesh.cpp
+  native/exec/thread_pool.cpp
   native/remesh/knife.cpp
   native/backends/backend_cpu.cpp
   capi/src/api_library.cpp
@@ -64,7 +65,7 @@ target_include_directories(tearcloth_objects PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR}/capi/include
   ${CMAKE_CURRENT_SOURCE_DIR}/native)
 target_compile_definitions(tearcloth_objects PRIVATE TC_BUILDING_LIBRARY)
-target_link_libraries(tearcloth_objects PUBLIC OpenMP::OpenMP_CXX)
+target_link_libraries(tearcloth_objects PUBLIC Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # -ffp-contract=off: no fused multiply-adds, so that the CPU backend does the
   # same IEEE operations as the GPU (built with --fmad=false) and both give
@@ -82,7 +83,7 @@ endif()
 
 add_library(tearcloth SHARED $<TARGET_OBJECTS:tearcloth_objects>)
 target_include_directories(tearcloth PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/capi/include>)
-target_link_libraries(tearcloth PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(tearcloth PRIVATE Threads::Threads)
 if(TC_HAVE_CUDA)
   target_link_libraries(tearcloth PRIVATE CUDA::cudart_static)
   set_target_properties(tearcloth PROPERTIES CUDA_RUNTIME_LIBRARY Static)

@@ -1,4 +1,4 @@
-// backend_cpu.cpp - the CPU backend: ClothOn over CpuExec (OpenMP threads).
+// backend_cpu.cpp - the CPU backend: ClothOn over CpuExec (a pool of threads).
 #include <string>
 
 #include "backends/cloth_on.h"

@@ -1,6 +1,6 @@
 // cpu_exec.h - the CPU half of the backend seam: element functions run as a
-// multi-threaded loop (OpenMP), prefix sums and reductions are two-pass
-// parallel algorithms whose results do not depend on the thread count.
+// multi-threaded loop over chunks of elements (ThreadPool), prefix sums are
+// two-pass parallel scans; no result depends on the thread count.
 #pragma once
 
 #include <algorithm>
@@ -11,12 +11,11 @@
 #include <string>
 #include <vector>
 
-#ifdef _OPENMP
-#include <omp.h>
-#endif
+#include <thread>
 
 #include "core/error.h"
 #include "core/memory.h"
+#include "exec/thread_pool.h"
 
 namespace tc {
 
@@ -39,31 +38,31 @@ class CpuExec {
 public:
     static constexpr bool is_device = false;
 
-    explicit CpuExec(int threads) : threads_(threads > 0 ? threads : default_threads()) {}
+    explicit CpuExec(int threads) : threads_(threads > 0 ? threads : default_threads()), pool_(threads_) {}
 
     static int default_threads() {
-#ifdef _OPENMP
-        return omp_get_num_procs();
-#else
-        return 1;
-#endif
+        const unsigned n = std::thread::hardware_concurrency();
+        return n ? int(n) : 1;
     }
     int threads() const { return threads_; }
     Memory& memory() { return mem_; }
 
     // Calls f(i) for every i in [0, n), in parallel.
+    // Elements are handed out in chunks of at least kGrain, so that short
+    // loops stay on the calling thread.
     template <class F>
     void for_each(uint32_t n, const F& f) {
         if (n == 0) return;
-        const int64_t count = n;
-#ifdef _OPENMP
-        if (threads_ > 1 && n >= 256) {
-#pragma omp parallel for num_threads(threads_) schedule(static)
-            for (int64_t i = 0; i < count; ++i) f(static_cast<uint32_t>(i));
+        constexpr uint32_t kGrain = 2048;
+        const uint32_t chunks = std::min<uint32_t>(uint32_t(threads_) * 4, (n + kGrain - 1) / kGrain);
+        if (chunks <= 1) {
+            for (uint32_t i = 0; i < n; ++i) f(i);
             return;
         }
-#endif
-        for (int64_t i = 0; i < count; ++i) f(static_cast<uint32_t>(i));
+        pool_.run(chunks, [&](uint32_t c) {
+            const uint32_t b = uint32_t(uint64_t(n) * c / chunks), e = uint32_t(uint64_t(n) * (c + 1) / chunks);
+            for (uint32_t i = b; i < e; ++i) f(i);
+        });
     }
 
     // out[i] = sum of in[0..i); returns the total. in and out may be the same.
@@ -122,17 +121,11 @@ public:
 private:
     template <class F>
     void run_chunks(int chunks, const F& f) {
-#ifdef _OPENMP
-        if (chunks > 1) {
-#pragma omp parallel for num_threads(chunks) schedule(static, 1)
-            for (int c = 0; c < chunks; ++c) f(c);
-            return;
-        }
-#endif
-        for (int c = 0; c < chunks; ++c) f(c);
+        pool_.run(uint32_t(chunks), [&](uint32_t c) { f(int(c)); });
     }
 
     int threads_;
+    ThreadPool pool_;
     HostMemory mem_;
     std::chrono::steady_clock::time_point stamps_[16];
 };

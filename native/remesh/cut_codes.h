@@ -36,10 +36,11 @@ struct FaceCode {
     TC_HD static uint32_t node_ports(uint32_t c) { return (c >> 4) & 7u; }
     TC_HD static uint32_t single(uint32_t c) { return (c >> 7) & 7u; }
     TC_HD static uint32_t votes(uint32_t c, uint32_t k) { return (c >> (10 + 2 * k)) & 3u; }
-    // True if the face holds a CutEdge of its own or votes for one on an edge.
-    TC_HD static bool is_cut(uint32_t c) {
+    // True if the face holds a CutEdge of its own (votes on its edges count
+    // only where the edge accepts them: see edge_cut_bits).
+    TC_HD static bool has_inner_cut(uint32_t c) {
         const bool star = face_cp(c) && (node_ports(c) | cp_mask(c)) != 0;
-        return star || single(c) != 0 || (c >> 10) != 0;
+        return star || single(c) != 0;
     }
 };
 

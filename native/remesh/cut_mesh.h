@@ -63,7 +63,12 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     Array<uint32_t> cutflag(mem, F);
     uint32_t* cf = cutflag.data();
     const uint32_t* cd = code.data();
-    ex.for_each(F, [=] TC_HD(uint32_t f) { cf[f] = FaceCode::is_cut(cd[f]) ? 1u : 0u; });
+    const uint32_t* fe = st.topo.face_edges.data();
+    const uint32_t* eb = ebits.data();
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const bool on_edge = eb[fe[3 * f]] | eb[fe[3 * f + 1]] | eb[fe[3 * f + 2]];
+        cf[f] = (FaceCode::has_inner_cut(cd[f]) || on_edge) ? 1u : 0u;
+    });
     const uint32_t faces_cut = ex.reduce_sum(cf, F);
     ex.stamp(2);
     if (faces_cut == 0) {

@@ -40,7 +40,7 @@ inline double total_area(const std::vector<vec3>& p, const std::vector<uint32_t>
 }
 
 // Grid in the XY plane over [0, w] x [0, h], optionally with interior
-// vertices jittered by up to `jitter` of a cell.
+// vertices jittered by up to `jitter` of a cell (below 0.25 no triangle flips).
 inline tc::HostMesh grid_mesh(uint32_t nu, uint32_t nv, float jitter = 0.0f, unsigned seed = 1, float w = 1.0f,
                               float h = 1.0f) {
     tc::HostMesh m = tc::make_grid(w, h, nu, nv, vec3{0, 0, 0}, vec3{1, 0, 0}, vec3{0, 1, 0});

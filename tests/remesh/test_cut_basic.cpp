@@ -29,7 +29,7 @@ Pieces piece_areas(tc::Cloth& c) {
 }  // namespace
 
 TEST(CutBasic, StraightCutAcrossSquareGivesTwoPiecesOfTheRightArea) {
-    for (float jitter : {0.0f, 0.3f}) {
+    for (float jitter : {0.0f, 0.25f}) {
         auto be = backend_under_test();
         auto cloth = be->create_cloth(grid_mesh(16, 16, jitter, 7), tc::SolverParams{}, tc::CutParams{});
         const vec3 pts[2] = {{0.3f, -0.1f, 0.0f}, {0.3f, 1.1f, 0.0f}};
