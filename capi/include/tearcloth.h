@@ -109,11 +109,11 @@ typedef struct tc_cloth_desc {
     float strain_max;         /*   [strain_min, strain_max]; defaults 1.0, 1.0 */
     float damping;            /* fraction of velocity lost per second, [0, 1); default 0.1 */
     float gravity[3];         /* m/s^2; default (0, -9.81, 0) */
-    uint32_t substeps;        /* solver steps per tc_cloth_step; default 1 */
-    uint32_t iterations;      /* Jacobi iterations per step; default 40 */
-    float chebyshev_rho;      /* spectral radius estimate, [0, 1); 0 = plain Jacobi; default 0.95 */
+    uint32_t substeps;        /* solver substeps per tc_cloth_step, [1, 64]; default 10 */
+    uint32_t iterations;      /* Jacobi iterations per substep; default 8 */
+    float chebyshev_rho;      /* spectral radius estimate, [0, 1); 0 = plain Jacobi; default 0.8 */
     uint32_t chebyshev_delay; /* plain Jacobi iterations before acceleration; default 5 */
-    float relaxation;         /* Jacobi under-relaxation, (0, 1]; default 0.9 */
+    float relaxation;         /* Jacobi under-relaxation, (0, 1]; default 1 */
     uint32_t ground_enabled;  /* 1 = collide with the plane y = ground_height; default 0 */
     float ground_height;      /* default 0 */
     float friction;           /* [0, 1], tangential velocity kept on contact is 1 - friction; default 0.3 */

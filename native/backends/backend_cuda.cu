@@ -19,6 +19,24 @@ public:
         ex_.sync();
         cudaStreamDestroy(stream_);
     }
+    BackendStats stats() const override {
+        return BackendStats{ex_.launches(), ex_.memory().bytes_in_use(), ex_.memory().peak_bytes()};
+    }
+    void reset_peak() override { ex_.memory().reset_peak(); }
+    double copy_bandwidth() override {
+        ex_.activate();
+        const size_t n = size_t(1) << 29;  // 512 MiB
+        Array<uint8_t> a(ex_.memory(), n), b(ex_.memory(), n);
+        a.set_zero();
+        double best = 0;
+        for (int rep = 0; rep < 6; ++rep) {
+            ex_.stamp(14);
+            b.copy_from(a, n);
+            ex_.stamp(15);
+            if (rep) best = std::max(best, 2.0 * double(n) / ex_.seconds(14, 15));
+        }
+        return best;
+    }
     tc_backend kind() const override { return TC_BACKEND_CUDA; }
     std::string device_name() const override { return name_; }
     std::unique_ptr<Cloth> create_cloth(const HostMesh& m, const SolverParams& sp, const CutParams& cp) override {

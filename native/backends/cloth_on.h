@@ -64,16 +64,28 @@ public:
         Constraints c = build_constraints(ex_, st_, p);
         st_.con = std::move(c);
         sp_ = p;
+        ++version_;
     }
     const SolverParams& params() const override { return sp_; }
     void set_cut_params(const CutParams& p) override { cp_ = p; }
 
+    // A frame: its substeps run as one recorded sequence (one CUDA graph,
+    // re-recorded only when buffers, dt or parameters change), then one check
+    // for divergence, the step's only host sync.
     void step(float dt) override {
         const uint32_t n = sp_.substeps ? sp_.substeps : 1;
         const float h = dt / float(n);
         Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
-        for (uint32_t i = 0; i < n; ++i) pd_step(ex_, st_, scratch_, sp_, h, col);
+        ex_.stamp(8);
+        pd_begin(ex_, st_, scratch_);
+        ex_.run_graph(graph_, graph_key(h), [&] {
+            for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, sp_, h, col);
+        });
+        pd_check(ex_, st_, scratch_);
+        ex_.stamp(9);
+        step_seconds_ = ex_.seconds(8, 9);
     }
+    double last_step_seconds() const override { return step_seconds_; }
 
     void pin(uint32_t i, vec3 target) override {
         write_one(st_.pin_target, i, target);
@@ -88,6 +100,7 @@ public:
         a.upload(s);
         spheres_ = std::move(a);
         sphere_count_ = s.size();
+        ++version_;
     }
 
     void read_positions(vec3* out) const override { st_.x.download(out, st_.vertex_count); }
@@ -105,6 +118,7 @@ public:
         CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_);
         if (r.faces_cut == 0) return 0;
         st_ = std::move(r.state);  // the commit: the old state is released only now
+        ++version_;
         return r.faces_cut;
     }
     const CutTimings& last_cut_timings() const override { return timings_; }
@@ -134,6 +148,23 @@ public:
     }
 
 private:
+    // What a recorded step depends on: the buffers (version_ counts every
+    // replacement: cuts, parameter changes, colliders), dt and the parameters.
+    uint64_t graph_key(float h) const {
+        uint64_t k = 1469598103934665603ull;
+        auto mix = [&](const void* p, size_t n) {
+            const unsigned char* b = static_cast<const unsigned char*>(p);
+            for (size_t i = 0; i < n; ++i) k = (k ^ b[i]) * 1099511628211ull;
+        };
+        mix(&version_, sizeof(version_));
+        mix(&h, sizeof(h));
+        mix(&sp_, sizeof(sp_));
+        mix(&sphere_count_, sizeof(sphere_count_));
+        mix(&st_.vertex_count, sizeof(uint32_t));
+        mix(&st_.face_count, sizeof(uint32_t));
+        return k;
+    }
+
     Ex& ex_;
     SolverParams sp_;
     CutParams cp_;
@@ -142,6 +173,9 @@ private:
     Array<Sphere> spheres_;
     size_t sphere_count_ = 0;
     CutTimings timings_;
+    double step_seconds_ = 0;
+    typename Ex::GraphCache graph_;
+    uint64_t version_ = 0;
 };
 
 }  // namespace tc

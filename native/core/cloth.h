@@ -48,6 +48,8 @@ public:
 
     // Advances by dt; throws TC_ERROR_DIVERGED with the state restored.
     virtual void step(float dt) = 0;
+    // Seconds the last step took, from device events on CUDA.
+    virtual double last_step_seconds() const = 0;
 
     virtual void pin(uint32_t vertex, vec3 target) = 0;
     virtual void unpin(uint32_t vertex) = 0;
@@ -73,9 +75,20 @@ public:
     virtual ClothSnapshot snapshot() const = 0;
 };
 
+// Counters of a backend, for the benchmark.
+struct BackendStats {
+    uint64_t launches = 0;  // kernel launches (CUDA) or parallel passes (CPU)
+    size_t bytes_in_use = 0, peak_bytes = 0;
+};
+
 class Backend {
 public:
     virtual ~Backend() = default;
+    virtual BackendStats stats() const = 0;
+    virtual void reset_peak() = 0;
+    // Measured copy bandwidth of the backend's memory in bytes per second
+    // (bytes read plus bytes written), the floor the benchmark compares to.
+    virtual double copy_bandwidth() = 0;
     virtual tc_backend kind() const = 0;
     virtual std::string device_name() const = 0;
     // The mesh must have passed validate_mesh.

@@ -28,7 +28,7 @@ struct Constraints {
     Array<uint32_t> hinge_opposite;  // #E by 2 (kNone on a boundary edge)
     Array<float> hinge_rest;
     Array<float> hinge_weight;
-    // #V: lumped mass and the constraint part of the Jacobi diagonal.
+    // #V: lumped mass and the constraint part of the (l1) Jacobi diagonal.
     Array<float> mass;
     Array<float> diag;
 };

@@ -13,6 +13,10 @@ namespace tc {
 class Memory {
 public:
     virtual ~Memory() = default;
+    // Bytes held now and at most since reset_peak(), for the benchmark.
+    size_t bytes_in_use() const { return in_use_; }
+    size_t peak_bytes() const { return peak_; }
+    void reset_peak() { peak_ = in_use_; }
     // Throws tc::Error(TC_ERROR_OUT_OF_MEMORY) when the space is exhausted.
     virtual void* allocate(size_t bytes) = 0;
     virtual void deallocate(void* p) noexcept = 0;
@@ -21,6 +25,16 @@ public:
     virtual void within(void* dst, const void* src, size_t bytes) = 0;
     virtual void zero(void* dst, size_t bytes) = 0;
     virtual bool is_host() const = 0;
+
+protected:
+    void count_alloc(size_t bytes) {
+        in_use_ += bytes;
+        if (in_use_ > peak_) peak_ = in_use_;
+    }
+    void count_free(size_t bytes) { in_use_ -= bytes; }
+
+private:
+    size_t in_use_ = 0, peak_ = 0;
 };
 
 template <class T>

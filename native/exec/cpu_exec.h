@@ -21,12 +21,22 @@ namespace tc {
 
 class HostMemory final : public Memory {
 public:
+    // Each block carries its size in a 16-byte header, for the accounting.
     void* allocate(size_t bytes) override {
-        void* p = std::malloc(bytes ? bytes : 1);
+        char* p = static_cast<char*>(std::malloc(bytes + 16));
         if (!p) fail(TC_ERROR_OUT_OF_MEMORY, "host allocation of " + std::to_string(bytes) + " bytes failed");
-        return p;
+        std::memcpy(p, &bytes, sizeof(size_t));
+        count_alloc(bytes);
+        return p + 16;
     }
-    void deallocate(void* p) noexcept override { std::free(p); }
+    void deallocate(void* p) noexcept override {
+        if (!p) return;
+        char* b = static_cast<char*>(p) - 16;
+        size_t bytes;
+        std::memcpy(&bytes, b, sizeof(size_t));
+        count_free(bytes);
+        std::free(b);
+    }
     void to_space(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
     void to_host(void* dst, const void* src, size_t bytes) const override { std::memcpy(dst, src, bytes); }
     void within(void* dst, const void* src, size_t bytes) override { std::memmove(dst, src, bytes); }
@@ -46,6 +56,9 @@ public:
     }
     int threads() const { return threads_; }
     Memory& memory() { return mem_; }
+    const Memory& memory() const { return mem_; }
+    // Parallel passes started so far (the CPU's analogue of kernel launches).
+    uint64_t launches() const { return launches_; }
 
     // Calls f(i) for every i in [0, n), in parallel.
     // Elements are handed out in chunks of at least kGrain, so that short
@@ -53,6 +66,7 @@ public:
     template <class F>
     void for_each(uint32_t n, const F& f) {
         if (n == 0) return;
+        ++launches_;
         constexpr uint32_t kGrain = 2048;
         const uint32_t chunks = std::min<uint32_t>(uint32_t(threads_) * 4, (n + kGrain - 1) / kGrain);
         if (chunks <= 1) {
@@ -65,9 +79,16 @@ public:
         });
     }
 
+    // Calls f(c) for c in [0, chunks), one chunk per task.
+    template <class F>
+    void run_chunks(int chunks, const F& f) {
+        pool_.run(uint32_t(chunks), [&](uint32_t c) { f(int(c)); });
+    }
+
     // out[i] = sum of in[0..i); returns the total. in and out may be the same.
     uint32_t exclusive_scan(const uint32_t* in, uint32_t* out, uint32_t n) {
         if (n == 0) return 0;
+        launches_ += 2;
         const int chunks = (threads_ > 1 && n >= 65536) ? threads_ : 1;
         std::vector<uint64_t> sums(chunks + 1, 0);
         auto range = [&](int c, uint32_t& b, uint32_t& e) {
@@ -113,18 +134,22 @@ public:
     }
     void sync() {}
 
+    // The CPU has no graphs: a recorded sequence simply runs.
+    struct GraphCache {};
+    template <class F>
+    void run_graph(GraphCache&, uint64_t, const F& record) {
+        record();
+    }
+
     // Phase timing: stamp(i) marks a point in the work; seconds(a, b) is the
     // time between two stamps.
     void stamp(int slot) { stamps_[slot] = std::chrono::steady_clock::now(); }
     double seconds(int a, int b) { return std::chrono::duration<double>(stamps_[b] - stamps_[a]).count(); }
 
 private:
-    template <class F>
-    void run_chunks(int chunks, const F& f) {
-        pool_.run(uint32_t(chunks), [&](uint32_t c) { f(int(c)); });
-    }
 
     int threads_;
+    uint64_t launches_ = 0;
     ThreadPool pool_;
     HostMemory mem_;
     std::chrono::steady_clock::time_point stamps_[16];

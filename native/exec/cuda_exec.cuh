@@ -8,6 +8,7 @@
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_scan.cuh>
 #include <string>
+#include <unordered_map>
 
 #include "core/error.h"
 #include "core/memory.h"
@@ -33,9 +34,18 @@ public:
             fail(e == cudaErrorMemoryAllocation ? TC_ERROR_OUT_OF_MEMORY : TC_ERROR_DEVICE,
                  "device allocation of " + std::to_string(bytes) + " bytes failed: " + cudaGetErrorString(e));
         }
+        sizes_[p] = bytes;
+        count_alloc(bytes);
         return p;
     }
-    void deallocate(void* p) noexcept override { cudaFree(p); }
+    void deallocate(void* p) noexcept override {
+        auto it = sizes_.find(p);
+        if (it != sizes_.end()) {
+            count_free(it->second);
+            sizes_.erase(it);
+        }
+        cudaFree(p);
+    }
     void to_space(void* dst, const void* src, size_t bytes) override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_));
         TC_CUDA(cudaStreamSynchronize(stream_));
@@ -52,6 +62,7 @@ public:
 
 private:
     cudaStream_t stream_;
+    std::unordered_map<void*, size_t> sizes_;
 };
 
 template <class F>
@@ -82,6 +93,8 @@ public:
     CudaExec& operator=(const CudaExec&) = delete;
 
     Memory& memory() { return mem_; }
+    const Memory& memory() const { return mem_; }
+    uint64_t launches() const { return launches_; }
     cudaStream_t stream() const { return stream_; }
     int device() const { return device_; }
     void activate() { TC_CUDA(cudaSetDevice(device_)); }
@@ -90,6 +103,7 @@ public:
     void for_each(uint32_t n, const F& f) {
         if (n == 0) return;
         constexpr uint32_t block = 256;
+        ++launches_;
         tc_for_each_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(n, f);
         TC_CUDA(cudaGetLastError());
     }
@@ -102,6 +116,7 @@ public:
         size_t bytes = 0;
         TC_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, bytes, in, out, n, stream_));
         TC_CUDA(cub::DeviceScan::ExclusiveSum(scratch(bytes), bytes, in, out, n, stream_));
+        launches_ += 3;  // the scan's two kernels and the total
         tc_scan_total_kernel<<<1, 1, 0, stream_>>>(s, out + n - 1, s + 1);
         TC_CUDA(cudaGetLastError());
         return read(s + 1);
@@ -134,6 +149,42 @@ public:
         return v;
     }
     void sync() { TC_CUDA(cudaStreamSynchronize(stream_)); }
+
+    // A recorded sequence of launches, replayed as one CUDA graph while its key
+    // (what the launches depend on: buffers, sizes, parameters) is unchanged.
+    struct GraphCache {
+        cudaGraphExec_t exec = nullptr;
+        uint64_t key = 0;
+        GraphCache() = default;
+        GraphCache(const GraphCache&) = delete;
+        GraphCache& operator=(const GraphCache&) = delete;
+        ~GraphCache() {
+            if (exec) cudaGraphExecDestroy(exec);
+        }
+    };
+    template <class F>
+    void run_graph(GraphCache& g, uint64_t key, const F& record) {
+        if (!g.exec || g.key != key) {
+            if (g.exec) cudaGraphExecDestroy(g.exec);
+            g.exec = nullptr;
+            cudaGraph_t graph = nullptr;
+            TC_CUDA(cudaStreamBeginCapture(stream_, cudaStreamCaptureModeThreadLocal));
+            try {
+                record();
+            } catch (...) {
+                cudaStreamEndCapture(stream_, &graph);
+                if (graph) cudaGraphDestroy(graph);
+                throw;
+            }
+            TC_CUDA(cudaStreamEndCapture(stream_, &graph));
+            const cudaError_t e = cudaGraphInstantiate(&g.exec, graph, 0);
+            cudaGraphDestroy(graph);
+            TC_CUDA(e);
+            g.key = key;
+        }
+        TC_CUDA(cudaGraphLaunch(g.exec, stream_));
+        ++launches_;
+    }
 
     // Phase timing with events on the stream: stamp(i) records, seconds(a, b)
     // waits for b and returns the device time between the two.
@@ -168,6 +219,7 @@ private:
     int device_;
     cudaStream_t stream_;
     DeviceMemory mem_;
+    uint64_t launches_ = 0;
     void* scratch_ = nullptr;
     size_t scratch_bytes_ = 0;
     uint32_t* scalars_ = nullptr;

@@ -76,7 +76,7 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
         hw[e] = area_sum > 0.0f ? kbend * 3.0f / area_sum : 0.0f;
     });
 
-    // Per vertex: gather lumped mass and the diagonal over its corners. A
+    // Per vertex: gather lumped mass and the Jacobi diagonal over its corners. A
     // hinge is counted once: through the opposite-vertex slot of the face
     // holding the vertex, or, for an endpoint, through the edge's first face.
     ex.for_each(V, [=] TC_HD(uint32_t v) {
@@ -86,7 +86,18 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
             vec2 G[3];
             triangle_gradients(dinv + 4 * f, G);
             m += density * farea[f] / 3.0f;
-            d += fw[f] * (G[k].x * G[k].x + G[k].y * G[k].y);
+            // Jacobi diagonal of an element matrix A (rows sum to zero):
+            // A_kk plus its positive off-diagonals. With those added, 2D - A
+            // is diagonally dominant, so the Jacobi iteration converges for
+            // any mesh; the plain diagonal diverges where obtuse slivers or
+            // bending hinges (positive couplings) outweigh the mass term. For
+            // well-shaped triangles nothing is added. The solution is the same.
+            float dk = 0.0f;
+            for (uint32_t j = 0; j < 3; ++j) {
+                const float a = G[k].x * G[j].x + G[k].y * G[j].y;
+                dk += (j == k) ? a : fmaxf(a, 0.0f);
+            }
+            d += fw[f] * dk;
             for (uint32_t j = 0; j < 3; ++j) {
                 const uint32_t e = fe[3 * f + (k + j) % 3];
                 if (hw[e] == 0.0f) continue;
@@ -98,7 +109,9 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
                     slot = (edges[2 * e] == v) ? 0u : 1u;
                 }
                 const float kk = hk[4 * e + slot];
-                d += hw[e] * kk * kk;
+                float dh = 0.0f;
+                for (uint32_t i = 0; i < 4; ++i) dh += (i == slot) ? kk * kk : fmaxf(kk * hk[4 * e + i], 0.0f);
+                d += hw[e] * dh;
             }
         }
         mass[v] = m;

@@ -18,7 +18,8 @@ namespace tc {
 
 // Per-cloth work arrays of the step, kept between steps.
 struct StepScratch {
-    Array<vec3> s, x0, v0, xa, xb, xc;
+    Array<vec3> s, x0, xa, xb, xc;    // inertial target, substep start, Chebyshev iterates
+    Array<vec3> x_frame, v_frame;     // the state before the frame, for a rollback
     Array<float> face_res;   // #F by 6
     Array<float> hinge_res;  // #E by 3
     Array<uint32_t> bad;     // #V divergence flags
@@ -26,7 +27,8 @@ struct StepScratch {
         if (s.size() != V) {
             s = Array<vec3>(m, V);
             x0 = Array<vec3>(m, V);
-            v0 = Array<vec3>(m, V);
+            x_frame = Array<vec3>(m, V);
+            v_frame = Array<vec3>(m, V);
             xa = Array<vec3>(m, V);
             xb = Array<vec3>(m, V);
             xc = Array<vec3>(m, V);
@@ -64,12 +66,13 @@ inline float chebyshev_omega(uint32_t k, uint32_t delay, float rho, float prev) 
     return 4.0f / (4.0f - rho * rho * prev);
 }
 
-// Advances the state by dt. Throws TC_ERROR_DIVERGED (state restored) when a
-// position becomes non-finite or a speed exceeds p.max_speed.
+// One substep of dt. Vertices whose position turns non-finite or whose speed
+// passes p.max_speed are flagged in w.bad (which the caller clears and checks
+// once per frame: see pd_check). Launches only kernels, so that a whole frame
+// of substeps can be captured as one CUDA graph. w.ensure() must have run.
 template <class Ex>
-void pd_step(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col) {
+void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col) {
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
-    w.ensure(ex.memory(), V, F, E);
 
     vec3* x = st.x.data();
     vec3* v = st.v.data();
@@ -92,7 +95,6 @@ void pd_step(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, floa
     const float* diag = st.con.diag.data();
     vec3* s = w.s.data();
     vec3* x0 = w.x0.data();
-    vec3* v0 = w.v0.data();
     float* fres = w.face_res.data();
     float* hres = w.hinge_res.data();
     uint32_t* bad = w.bad.data();
@@ -103,7 +105,6 @@ void pd_step(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, floa
 
     ex.for_each(V, [=] TC_HD(uint32_t i) {
         x0[i] = x[i];
-        v0[i] = v[i];
         vec3 si;
         if (pinned[i]) {
             si = target[i];
@@ -122,22 +123,27 @@ void pd_step(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, floa
         omega = chebyshev_omega(k, p.chebyshev_delay, p.chebyshev_rho, omega);
         const float om = omega, gamma = p.relaxation;
         const vec3* xc = cur;
-        ex.for_each(F, [=] TC_HD(uint32_t f) {
-            vec2 G[3];
-            triangle_gradients(dinv + 4 * f, G);
-            const vec3 xs[3] = {xc[faces[3 * f]], xc[faces[3 * f + 1]], xc[faces[3 * f + 2]]};
-            vec3 c0, c1, p0, p1;
-            deformation(xs, G, c0, c1);
-            project_strain(c0, c1, p.strain_min, p.strain_max, p0, p1);
-            float* r = fres + 6 * f;
-            r[0] = p0.x - c0.x;
-            r[1] = p0.y - c0.y;
-            r[2] = p0.z - c0.z;
-            r[3] = p1.x - c1.x;
-            r[4] = p1.y - c1.y;
-            r[5] = p1.z - c1.z;
-        });
-        ex.for_each(E, [=] TC_HD(uint32_t e) {
+        // stretch residuals of the faces and bending residuals of the edges,
+        // in one launch: threads [0, F) take faces, [F, F + E) edges
+        ex.for_each(F + E, [=] TC_HD(uint32_t id) {
+            if (id < F) {
+                const uint32_t f = id;
+                vec2 G[3];
+                triangle_gradients(dinv + 4 * f, G);
+                const vec3 xs[3] = {xc[faces[3 * f]], xc[faces[3 * f + 1]], xc[faces[3 * f + 2]]};
+                vec3 c0, c1, p0, p1;
+                deformation(xs, G, c0, c1);
+                project_strain(c0, c1, p.strain_min, p.strain_max, p0, p1);
+                float* r = fres + 6 * f;
+                r[0] = p0.x - c0.x;
+                r[1] = p0.y - c0.y;
+                r[2] = p0.z - c0.z;
+                r[3] = p1.x - c1.x;
+                r[4] = p1.y - c1.y;
+                r[5] = p1.z - c1.z;
+                return;
+            }
+            const uint32_t e = id - F;
             float* h = hres + 3 * e;
             if (hw[e] == 0.0f) {
                 h[0] = h[1] = h[2] = 0.0f;
@@ -220,15 +226,31 @@ void pd_step(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, floa
         }
         x[i] = xi;
         v[i] = vi;
-        bad[i] = (!is_finite(xi) || !is_finite(vi) || dot(vi, vi) > p.max_speed * p.max_speed) ? 1u : 0u;
+        if (!is_finite(xi) || !is_finite(vi) || dot(vi, vi) > p.max_speed * p.max_speed) bad[i] = 1u;
     });
-    if (ex.reduce_max(bad, V) != 0) {
-        st.x.copy_from(w.x0, V);
-        st.v.copy_from(w.v0, V);
-        ex.sync();
-        fail(TC_ERROR_DIVERGED, "the step diverged (a position became non-finite or a speed passed max_speed); "
-                                "the cloth was restored to its state before the step");
-    }
+}
+
+// Before a frame's substeps: keeps the state to roll back to and clears the
+// divergence flags.
+template <class Ex>
+void pd_begin(Ex& ex, ClothState& st, StepScratch& w) {
+    w.ensure(ex.memory(), st.vertex_count, st.face_count, st.topo.edge_count);
+    w.x_frame.copy_from(st.x, st.vertex_count);
+    w.v_frame.copy_from(st.v, st.vertex_count);
+    w.bad.set_zero();
+}
+
+// After a frame's substeps: throws TC_ERROR_DIVERGED, with the state as it was
+// before the frame, if any vertex was flagged. The one host sync of a step.
+template <class Ex>
+void pd_check(Ex& ex, ClothState& st, StepScratch& w) {
+    const uint32_t V = st.vertex_count;
+    if (ex.reduce_max(w.bad.data(), V) == 0) return;
+    st.x.copy_from(w.x_frame, V);
+    st.v.copy_from(w.v_frame, V);
+    ex.sync();
+    fail(TC_ERROR_DIVERGED, "the step diverged (a position became non-finite or a speed passed max_speed); "
+                            "the cloth was restored to its state before the step");
 }
 
 }  // namespace tc

@@ -1,0 +1,272 @@
+// bench_main.cpp - tearcloth_bench: the paper's Table 2 scenes and a scale
+// sweep, on the CUDA and CPU backends, per frame and per phase, each GPU
+// figure beside its floor (compulsory bytes over measured copy bandwidth) and
+// its launch count. Prints a table and writes JSON.
+//
+//   tearcloth_bench [--backend cuda|cpu|both] [--threads N] [--iterations N]
+//                   [--frames N] [--sweep-max FACES] [--cpu-sweep-max FACES]
+//                   [--scenes DIR] [--json FILE]
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "bench_scenes.h"
+#include "bench_stats.h"
+#include "core/cloth.h"
+#include "core/error.h"
+
+using nlohmann::json;
+using tcb::Summary;
+
+namespace {
+
+struct Options {
+    std::string backend = "both", scenes = "", json_path = "bench.json";
+    int threads = 0, iterations = 40, frames = 120, reps = 5;
+    uint32_t sweep_max = 2000000, cpu_sweep_max = 160000;
+};
+
+// Bytes a phase must move at the least: its inputs read once, its outputs
+// written once. The state of V vertices, F faces and E edges: attributes
+// (x, v, rest, uv, pin, target, force: 72 B), topology (corner lists 12 B/F +
+// 4 B/V, edges and their faces 16 B/E, face edges 12 B/F, faces 12 B/F) and
+// constraints (24 B/F, 32 B/E, 8 B/V).
+double state_bytes(double V, double F, double E) { return V * (72 + 4 + 8) + F * (12 + 12 + 12 + 24) + E * (16 + 32); }
+
+// One solver iteration must read the positions and the constraint and
+// topology data it uses and write the positions.
+double step_iteration_bytes(double V, double F, double E) {
+    return V * (12 + 12 + 12 + 12 + 4) + F * (12 + 16 + 4 + 12 + 12) + E * (8 + 8 + 16 + 8 + 8);
+}
+
+json summary_json(const Summary& s) { return json{{"median_ms", s.median * 1e3}, {"p10_ms", s.p10 * 1e3}, {"p90_ms", s.p90 * 1e3}, {"n", s.n}}; }
+
+struct CutSamples {
+    std::vector<double> total, crossings, cutinfo, refine, mapping, rebuild;
+    std::vector<double> launches;
+    void add(const tc::CutTimings& t, double launches_delta) {
+        total.push_back(t.total);
+        crossings.push_back(t.crossings);
+        cutinfo.push_back(t.cutinfo);
+        refine.push_back(t.new_faces);
+        mapping.push_back(t.mapping);
+        rebuild.push_back(t.rebuild);
+        launches.push_back(launches_delta);
+    }
+    json to_json() const {
+        return json{{"total", summary_json(tcb::summarize(total))},
+                    {"crossings", summary_json(tcb::summarize(crossings))},
+                    {"cutinfo", summary_json(tcb::summarize(cutinfo))},
+                    {"counts_scans_new_nodes_new_faces", summary_json(tcb::summarize(refine))},
+                    {"mapping", summary_json(tcb::summarize(mapping))},
+                    {"topology_constraint_rebuild", summary_json(tcb::summarize(rebuild))},
+                    {"launches", tcb::summarize(launches).median}};
+    }
+};
+
+struct Bench {
+    Options opt;
+    std::unique_ptr<tc::Backend> be;
+    std::string name;
+    double bandwidth = 0;
+    json out = json::array();
+
+    tc::SolverParams params() const {
+        tc::SolverParams p;
+        p.iterations = uint32_t(opt.iterations);
+        return p;
+    }
+
+    std::unique_ptr<tc::Cloth> curtain(const tc::HostMesh& m) {
+        auto c = be->create_cloth(m, params(), tc::CutParams{});
+        for (uint32_t v : tcb::top_corners(m)) c->pin(v, m.positions[v]);
+        return c;
+    }
+
+    double timed_step(tc::Cloth& c, std::vector<double>& launches) {
+        const uint64_t l0 = be->stats().launches;
+        c.step(1.0f / 60.0f);
+        launches.push_back(double(be->stats().launches - l0));
+        return c.last_step_seconds();
+    }
+
+    double timed_cut(tc::Cloth& c, const tc::Knife& k, bool rest, CutSamples& cs) {
+        const uint64_t l0 = be->stats().launches;
+        const uint32_t n = c.cut(k, rest);
+        if (n) cs.add(c.last_cut_timings(), double(be->stats().launches - l0));
+        return n ? c.last_cut_timings().total : 0.0;
+    }
+
+    void print_row(const std::string& scene, uint32_t faces, const Summary& step, const Summary* cut,
+                   const Summary* frame, double step_floor, double launches) {
+        std::printf("%-6s %-22s %9u %10.3f %10.3f %10.3f %10.4f %8.0f\n", name.c_str(), scene.c_str(), faces,
+                    step.median * 1e3, cut ? cut->median * 1e3 : 0.0, frame ? frame->median * 1e3 : 0.0,
+                    step_floor * 1e3, launches);
+    }
+
+    // Paper scene 16: the curtain cut in six directions, one cut a frame.
+    void scene16(const std::string& file, const std::string& label) {
+        tc::HostMesh m;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) {
+            std::printf("%-6s %-22s (missing %s)\n", name.c_str(), label.c_str(), file.c_str());
+            return;
+        }
+        std::vector<double> steps, cuts, frames, launches;
+        CutSamples cs;
+        uint32_t faces = uint32_t(m.faces.size() / 3), V = 0, E = 0;
+        for (int r = 0; r < opt.reps; ++r) {
+            auto c = curtain(m);
+            for (int w = 0; w < 5; ++w) c->step(1.0f / 60.0f);
+            for (int f = 0; f < 6 + 20; ++f) {
+                const double s = timed_step(*c, launches);
+                steps.push_back(s);
+                if (f < 6) {
+                    const double k = timed_cut(*c, tcb::scene16_knife(f), true, cs);
+                    cuts.push_back(k);
+                    frames.push_back(s + k);
+                }
+            }
+            V = c->vertex_count();
+            E = uint32_t(c->snapshot().edges.size() / 2);
+        }
+        const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames);
+        const double floor = opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
+        print_row(label, faces, st, &ct, &fr, floor, tcb::summarize(launches).median);
+        out.push_back(json{{"backend", name},
+                           {"scene", label},
+                           {"faces", faces},
+                           {"iterations", opt.iterations},
+                           {"step", summary_json(st)},
+                           {"step_launches", tcb::summarize(launches).median},
+                           {"step_floor_ms", floor * 1e3},
+                           {"cut", cs.to_json()},
+                           {"cut_floor_ms", 2 * state_bytes(V, faces, E) / bandwidth * 1e3},
+                           {"frame_with_cut", summary_json(fr)}});
+    }
+
+    // Paper scene 17: a horizontal drag cutting a little further every frame
+    // through the moving cloth (world space).
+    void scene17(const std::string& file) {
+        tc::HostMesh m;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) return;
+        auto c = curtain(m);
+        for (int w = 0; w < 30; ++w) c->step(1.0f / 60.0f);
+        std::vector<double> steps, cuts, frames, launches;
+        CutSamples cs;
+        const int F = opt.frames;
+        for (int f = 0; f < F; ++f) {
+            const double s = timed_step(*c, launches);
+            std::vector<tc::vec3> pos(c->vertex_count());
+            const float x0 = 0.05f + 0.9f * f / F, x1 = 0.05f + 0.9f * (f + 1) / F;
+            const tc::vec3 p[2] = {{x0, 0.55f, 0.0f}, {x1, 0.55f, 0.0f}};
+            const double k = timed_cut(*c, tc::knife_from_blade(p, 2, tc::vec3{0, 0, 1.0f}), false, cs);
+            steps.push_back(s);
+            cuts.push_back(k);
+            frames.push_back(s + k);
+        }
+        const uint32_t faces = uint32_t(m.faces.size() / 3);
+        const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames);
+        print_row("17 drag cut", faces, st, &ct, &fr, 0, tcb::summarize(launches).median);
+        out.push_back(json{{"backend", name},
+                           {"scene", "17 drag cut"},
+                           {"faces", faces},
+                           {"iterations", opt.iterations},
+                           {"frames", F},
+                           {"step", summary_json(st)},
+                           {"cut", cs.to_json()},
+                           {"frame_with_cut", summary_json(fr)}});
+    }
+
+    void sweep(uint32_t max_faces) {
+        for (uint32_t target : {10000u, 40000u, 160000u, 640000u, 1000000u, 2000000u}) {
+            if (target > max_faces) break;
+            const tc::HostMesh m = tcb::grid_with_faces(target);
+            be->reset_peak();
+            const size_t base = be->stats().bytes_in_use;
+            auto c = curtain(m);
+            const uint32_t faces = c->face_count(), V = c->vertex_count();
+            const uint32_t E = uint32_t(c->snapshot().edges.size() / 2);
+            std::vector<double> steps, launches;
+            CutSamples cs;
+            for (int w = 0; w < 3; ++w) c->step(1.0f / 60.0f);
+            for (int i = 0; i < 10; ++i) steps.push_back(timed_step(*c, launches));
+            std::vector<double> cuts;
+            for (float x : {0.31f, 0.52f, 0.73f}) cuts.push_back(timed_cut(*c, tcb::vertical_knife(x), true, cs));
+            const size_t peak = be->stats().peak_bytes - base;
+            const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts);
+            const double floor = opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
+            print_row("sweep", faces, st, &ct, nullptr, floor, tcb::summarize(launches).median);
+            out.push_back(json{{"backend", name},
+                               {"scene", "sweep"},
+                               {"faces", faces},
+                               {"vertices", V},
+                               {"iterations", opt.iterations},
+                               {"step", summary_json(st)},
+                               {"step_floor_ms", floor * 1e3},
+                               {"step_launches", tcb::summarize(launches).median},
+                               {"cut", cs.to_json()},
+                               {"cut_floor_ms", 2 * state_bytes(V, faces, E) / bandwidth * 1e3},
+                               {"peak_bytes", peak},
+                               {"peak_bytes_per_face", double(peak) / faces}});
+        }
+    }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    Options opt;
+    CLI::App app{"tearcloth benchmark: the paper's Table 2 scenes and a scale sweep"};
+    app.add_option("--backend", opt.backend, "cuda, cpu or both")->check(CLI::IsMember({"cuda", "cpu", "both"}));
+    app.add_option("--threads", opt.threads, "CPU backend threads (0 = all)");
+    app.add_option("--iterations", opt.iterations, "solver iterations per step");
+    app.add_option("--frames", opt.frames, "frames of the drag-cut scene");
+    app.add_option("--reps", opt.reps, "repetitions of scene 16");
+    app.add_option("--sweep-max", opt.sweep_max, "largest sweep size on the GPU (faces)");
+    app.add_option("--cpu-sweep-max", opt.cpu_sweep_max, "largest sweep size on the CPU (faces)");
+    app.add_option("--scenes", opt.scenes, "folder with cloth_*.obj");
+    app.add_option("--json", opt.json_path, "where to write the results");
+    CLI11_PARSE(app, argc, argv);
+    if (opt.scenes.empty()) opt.scenes = TC_BENCH_SCENES_DIR;
+
+    json all;
+    try {
+        std::vector<std::string> backends;
+        if (opt.backend != "cpu") backends.push_back("cuda");
+        if (opt.backend != "cuda") backends.push_back("cpu");
+        std::printf("%-6s %-22s %9s %10s %10s %10s %10s %8s\n", "", "scene", "faces", "step ms", "cut ms",
+                    "frame ms", "floor ms", "launch");
+        for (const std::string& b : backends) {
+            Bench bench;
+            bench.opt = opt;
+            bench.name = b;
+            if (b == "cuda") {
+                if (!tc::cuda_backend_available()) {
+                    std::printf("cuda   (no CUDA device: skipped)\n");
+                    continue;
+                }
+                bench.be = tc::make_cuda_backend(0);
+            } else {
+                bench.be = tc::make_cpu_backend(opt.threads);
+            }
+            bench.bandwidth = bench.be->copy_bandwidth();
+            std::printf("# %s: %s, copy bandwidth %.0f GB/s (read + write)\n", b.c_str(),
+                        bench.be->device_name().c_str(), bench.bandwidth * 1e-9);
+            bench.scene16("cloth_2822.obj", "16a six cuts");
+            bench.scene16("cloth_9022.obj", "16b six cuts");
+            bench.scene16("cloth_38298.obj", "16c six cuts");
+            bench.scene17("cloth_38298.obj");
+            bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
+            all[b] = json{{"device", bench.be->device_name()},
+                          {"copy_bandwidth_GBps", bench.bandwidth * 1e-9},
+                          {"results", bench.out}};
+        }
+    } catch (const tc::Error& e) {
+        std::fprintf(stderr, "tearcloth_bench: %s (%s)\n", e.what(), tc_status_string(e.status()));
+        return 1;
+    }
+    std::ofstream(opt.json_path) << all.dump(2) << "\n";
+    std::printf("wrote %s\n", opt.json_path.c_str());
+    return 0;
+}

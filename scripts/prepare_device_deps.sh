@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Gathers the header-only dependencies, the GoogleTest sources and the scene
+# meshes into .deps/ (git-ignored), for a GPU machine that has a CUDA toolkit
+# but none of these packages and no network. Run it here after
+# scripts/install_deps.sh; then copy the checkout with .deps/ to that machine.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+rm -rf .deps && mkdir -p .deps/stb
+cp -r /usr/include/eigen3 .deps/eigen3
+cp -r /usr/include/catch2 .deps/catch2
+cp -r /usr/src/googletest .deps/googletest
+cp -r /usr/include/CLI .deps/CLI
+cp /usr/include/stb/stb_image_write.h .deps/stb/
+cp /usr/include/tiny_obj_loader.h .deps/
+scenes=${TC_SCENES_DIR:-../shared/scenes}
+if [ -d "$scenes" ]; then cp -r "$scenes" .deps/scenes; fi
+du -sh .deps
