@@ -1,1 +1,32 @@
-# placeholder
+# tearcloth_sample: a curtain pinned at two corners, stepped, timed, and
+# written out as OBJ and PNG. Uses only the public header tearcloth.h.
+find_path(TC_CLI11_DIR CLI/CLI.hpp PATHS ${TC_DEPS_DIR} /usr/include NO_DEFAULT_PATH)
+
+set(_tc_sample_missing "")
+if(NOT TC_STB_DIR)
+  list(APPEND _tc_sample_missing "stb_image_write.h (TC_STB_DIR)")
+endif()
+if(NOT TC_TINYOBJ_DIR)
+  list(APPEND _tc_sample_missing "tiny_obj_loader.h (TC_TINYOBJ_DIR)")
+endif()
+if(NOT TC_CLI11_DIR)
+  list(APPEND _tc_sample_missing "CLI/CLI.hpp (TC_CLI11_DIR)")
+endif()
+if(_tc_sample_missing)
+  message(WARNING "tearcloth: not building tearcloth_sample, missing: ${_tc_sample_missing}")
+  return()
+endif()
+
+add_executable(tearcloth_sample
+  main.cpp
+  obj_io.cpp
+  render_png.cpp)
+target_include_directories(tearcloth_sample PRIVATE
+  ${CMAKE_CURRENT_SOURCE_DIR} ${TC_STB_DIR} ${TC_TINYOBJ_DIR} ${TC_CLI11_DIR})
+target_link_libraries(tearcloth_sample PRIVATE tearcloth)
+# The default scene, if the shared scenes sit next to the source tree.
+target_compile_definitions(tearcloth_sample PRIVATE
+  TC_SAMPLE_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/../shared/scenes/cloth_9022.obj")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(tearcloth_sample PRIVATE -Wall -Wextra)
+endif()
