@@ -179,8 +179,8 @@ TC_API void tc_cloth_destroy(tc_cloth* cloth);
  * creation); positions, velocities, pins and forces are kept. */
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc);
 
-/* Advances by dt seconds (0 < dt <= 1). On TC_ERROR_DIVERGED the cloth is
- * restored to its state before the call. */
+/* Advances by dt seconds (1e-6 <= dt <= 1), in desc.substeps substeps. On
+ * TC_ERROR_DIVERGED the cloth is restored to its state before the call. */
 TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
 
 /* Pins hold a vertex at a world position (a hard constraint); pinning a

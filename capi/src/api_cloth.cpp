@@ -9,28 +9,23 @@ using tc::vec3;
 
 namespace {
 
-tc_status make_cloth(tc_context* ctx, const tc_cloth_desc* desc, const tc::HostMesh& mesh, tc_cloth** out) {
+tc_status make_cloth(tc_context* ctx, ContextObj* cobj, const tc_cloth_desc* desc, const tc::HostMesh& mesh,
+                     tc_cloth** out) {
     tc::SolverParams sp;
     tc::CutParams cp;
     if (tc_status s = params_from_desc(desc, sp, cp)) return s;
     tc::validate_mesh(mesh);
-    auto c = std::make_unique<tc_cloth>();
+    auto c = std::make_unique<ClothObj>();
     c->ctx = ctx;
-    c->impl = ctx->backend->create_cloth(mesh, sp, cp);
-    tc_cloth* h = c.release();
-    ctx->cloths.insert(h);
-    register_cloth(h);
+    c->impl = cobj->backend->create_cloth(mesh, sp, cp);
+    cobj->cloths.reserve(cobj->cloths.size() + 1);  // so that the insert below cannot throw
+    tc_cloth* h = add_cloth(std::move(c));
+    cobj->cloths.insert(h);
     *out = h;
     return TC_OK;
 }
 
-tc_status check_context(const tc_context* ctx, const char* fn) {
-    if (!ctx) return error(TC_ERROR_NULL_POINTER, std::string(fn) + ": ctx is NULL");
-    if (!context_live(ctx)) return error(TC_ERROR_INVALID_HANDLE, std::string(fn) + ": the context is not live");
-    return TC_OK;
-}
-
-tc_status check_vertex(const tc_cloth* c, uint32_t v, const char* fn) {
+tc_status check_vertex(const ClothObj* c, uint32_t v, const char* fn) {
     const uint32_t n = c->impl->vertex_count();
     if (v >= n)
         return error(TC_ERROR_OUT_OF_RANGE, std::string(fn) + ": vertex " + std::to_string(v) +
@@ -52,7 +47,7 @@ extern "C" {
 TC_API tc_status tc_cloth_create_grid(tc_context* ctx, const tc_cloth_desc* desc, const tc_grid_desc* grid,
                                       tc_cloth** out_cloth) {
     return guarded([&]() -> tc_status {
-        if (tc_status s = check_context(ctx, __func__)) return s;
+        TC_REQUIRE_CONTEXT(ctx, cobj);
         TC_REQUIRE_PTR(grid);
         TC_REQUIRE_PTR(out_cloth);
         tc_grid_desc g;
@@ -72,7 +67,7 @@ TC_API tc_status tc_cloth_create_grid(tc_context* ctx, const tc_cloth_desc* desc
             return error(TC_ERROR_INVALID_ARGUMENT, "tc_grid_desc.axis_u and axis_v must be orthogonal unit vectors");
         const tc::HostMesh m =
             tc::make_grid(g.width, g.height, g.res_u, g.res_v, vec3{g.origin[0], g.origin[1], g.origin[2]}, u, v);
-        return make_cloth(ctx, desc, m, out_cloth);
+        return make_cloth(ctx, cobj, desc, m, out_cloth);
     });
 }
 
@@ -80,7 +75,7 @@ TC_API tc_status tc_cloth_create_mesh(tc_context* ctx, const tc_cloth_desc* desc
                                       uint32_t vertex_count, const uint32_t* indices, uint32_t index_count,
                                       const float* uvs_or_null, tc_cloth** out_cloth) {
     return guarded([&]() -> tc_status {
-        if (tc_status s = check_context(ctx, __func__)) return s;
+        TC_REQUIRE_CONTEXT(ctx, cobj);
         TC_REQUIRE_PTR(positions_xyz);
         TC_REQUIRE_PTR(indices);
         TC_REQUIRE_PTR(out_cloth);
@@ -92,74 +87,74 @@ TC_API tc_status tc_cloth_create_mesh(tc_context* ctx, const tc_cloth_desc* desc
         if (uvs_or_null)
             for (uint32_t i = 0; i < vertex_count; ++i) m.uvs[i] = vec2{uvs_or_null[2 * i], uvs_or_null[2 * i + 1]};
         m.faces.assign(indices, indices + index_count);
-        return make_cloth(ctx, desc, m, out_cloth);
+        return make_cloth(ctx, cobj, desc, m, out_cloth);
     });
 }
 
 TC_API void tc_cloth_destroy(tc_cloth* cloth) {
-    if (!cloth || !cloth_live(cloth)) return;
-    unregister_cloth(cloth);
-    cloth->ctx->cloths.erase(cloth);
-    delete cloth;
+    std::unique_ptr<ClothObj> obj = remove_cloth(cloth);
+    if (!obj) return;
+    if (ContextObj* c = find_context(obj->ctx)) c->cloths.erase(cloth);
 }
 
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(desc);
         tc::SolverParams sp;
         tc::CutParams cp;
         if (tc_status s = params_from_desc(desc, sp, cp)) return s;
-        cloth->impl->set_params(sp);
-        cloth->impl->set_cut_params(cp);
+        co->impl->set_params(sp);
+        co->impl->set_cut_params(cp);
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         if (!std::isfinite(dt)) return error(TC_ERROR_NON_FINITE, "tc_cloth_step: dt is not finite");
-        if (!(dt > 0 && dt <= 1)) return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_step: dt must lie in (0, 1]");
-        cloth->impl->step(dt);
+        if (!(dt >= 1e-6f && dt <= 1))
+            return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_step: dt must lie in [1e-6, 1] seconds");
+        co->impl->step(dt);
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_pin(tc_cloth* cloth, uint32_t vertex, const float target_xyz[3]) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(target_xyz);
-        if (tc_status s = check_vertex(cloth, vertex, __func__)) return s;
+        if (tc_status s = check_vertex(co, vertex, __func__)) return s;
         if (!finite3(target_xyz)) return error(TC_ERROR_NON_FINITE, "tc_cloth_pin: target is not finite");
-        cloth->impl->pin(vertex, vec3{target_xyz[0], target_xyz[1], target_xyz[2]});
+        co->impl->pin(vertex, vec3{target_xyz[0], target_xyz[1], target_xyz[2]});
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_unpin(tc_cloth* cloth, uint32_t vertex) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
-        if (tc_status s = check_vertex(cloth, vertex, __func__)) return s;
-        cloth->impl->unpin(vertex);
+        TC_REQUIRE_CLOTH(cloth, co);
+        if (tc_status s = check_vertex(co, vertex, __func__)) return s;
+        co->impl->unpin(vertex);
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_pull(tc_cloth* cloth, uint32_t vertex, const float force_xyz[3]) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(force_xyz);
-        if (tc_status s = check_vertex(cloth, vertex, __func__)) return s;
+        if (tc_status s = check_vertex(co, vertex, __func__)) return s;
         if (!finite3(force_xyz)) return error(TC_ERROR_NON_FINITE, "tc_cloth_pull: force is not finite");
-        cloth->impl->pull(vertex, vec3{force_xyz[0], force_xyz[1], force_xyz[2]});
+        co->impl->pull(vertex, vec3{force_xyz[0], force_xyz[1], force_xyz[2]});
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr, uint32_t count) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         if (count > tc::kMaxSpheres)
             return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_set_spheres: at most 64 spheres");
         if (count) TC_REQUIRE_PTR(spheres_xyzr);
@@ -173,18 +168,18 @@ TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr
                              "tc_cloth_set_spheres: sphere " + std::to_string(i) + " needs a radius > 0");
             s[i] = tc::Sphere{vec3{q[0], q[1], q[2]}, q[3]};
         }
-        cloth->impl->set_spheres(s);
+        co->impl->set_spheres(s);
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count, uint32_t* out_index_count) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         if (!out_vertex_count && !out_index_count)
             return error(TC_ERROR_NULL_POINTER, "tc_cloth_counts: both outputs are NULL");
-        if (out_vertex_count) *out_vertex_count = cloth->impl->vertex_count();
-        if (out_index_count) *out_index_count = 3 * cloth->impl->face_count();
+        if (out_vertex_count) *out_vertex_count = co->impl->vertex_count();
+        if (out_index_count) *out_index_count = 3 * co->impl->face_count();
         return TC_OK;
     });
 }
@@ -192,11 +187,11 @@ TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_cou
 #define TC_READ_VERTEX_BUFFER(fn, T, method)                                                            \
     TC_API tc_status fn(const tc_cloth* cloth, float* out, uint32_t capacity_vertices) {               \
         return guarded([&]() -> tc_status {                                                             \
-            TC_REQUIRE_CLOTH(cloth);                                                                    \
+            TC_REQUIRE_CLOTH(cloth, co);                                                                    \
             TC_REQUIRE_PTR(out);                                                                        \
-            if (tc_status s = check_capacity(capacity_vertices, cloth->impl->vertex_count(), #fn, "vertices")) \
+            if (tc_status s = check_capacity(capacity_vertices, co->impl->vertex_count(), #fn, "vertices")) \
                 return s;                                                                               \
-            cloth->impl->method(reinterpret_cast<T*>(out));                                             \
+            co->impl->method(reinterpret_cast<T*>(out));                                             \
             return TC_OK;                                                                               \
         });                                                                                             \
     }
@@ -209,10 +204,10 @@ TC_READ_VERTEX_BUFFER(tc_cloth_read_uvs, vec2, read_uvs)
 
 TC_API tc_status tc_cloth_read_indices(const tc_cloth* cloth, uint32_t* out_indices, uint32_t capacity_indices) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_indices);
-        if (tc_status s = check_capacity(capacity_indices, 3 * cloth->impl->face_count(), __func__, "indices")) return s;
-        cloth->impl->read_indices(out_indices);
+        if (tc_status s = check_capacity(capacity_indices, 3 * co->impl->face_count(), __func__, "indices")) return s;
+        co->impl->read_indices(out_indices);
         return TC_OK;
     });
 }

@@ -24,7 +24,7 @@ TC_API tc_status tc_context_create(const tc_context_desc* desc_or_null, tc_conte
                                                         " is not a tc_backend value");
         if (d.cpu_thread_count > 1024)
             return error(TC_ERROR_INVALID_ARGUMENT, "tc_context_desc.cpu_thread_count must be at most 1024");
-        auto ctx = std::make_unique<tc_context>();
+        auto ctx = std::make_unique<ContextObj>();
         if (d.backend == TC_BACKEND_CUDA) {
             ctx->backend = tc::make_cuda_backend(d.cuda_device);
         } else if (d.backend == TC_BACKEND_AUTO && tc::cuda_backend_available()) {
@@ -36,40 +36,31 @@ TC_API tc_status tc_context_create(const tc_context_desc* desc_or_null, tc_conte
         } else {
             ctx->backend = tc::make_cpu_backend(static_cast<int>(d.cpu_thread_count));
         }
-        tc_context* c = ctx.release();
-        register_context(c);
-        *out_ctx = c;
+        *out_ctx = add_context(std::move(ctx));
         return TC_OK;
     });
 }
 
 TC_API void tc_context_destroy(tc_context* ctx) {
-    if (!ctx || !context_live(ctx)) return;
-    unregister_context(ctx);
-    for (tc_cloth* c : ctx->cloths) {
-        unregister_cloth(c);
-        delete c;
-    }
-    delete ctx;
+    std::unique_ptr<ContextObj> obj = remove_context(ctx);
+    if (!obj) return;
+    for (tc_cloth* c : obj->cloths) remove_cloth(c);  // each released before the backend
 }
 
 TC_API tc_status tc_context_backend(const tc_context* ctx, tc_backend* out_backend) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_PTR(ctx);
+        TC_REQUIRE_CONTEXT(ctx, obj);
         TC_REQUIRE_PTR(out_backend);
-        if (!context_live(ctx)) return error(TC_ERROR_INVALID_HANDLE, "tc_context_backend: the context is not live");
-        *out_backend = ctx->backend->kind();
+        *out_backend = obj->backend->kind();
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_context_device_name(const tc_context* ctx, char* out_name, uint32_t capacity) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_PTR(ctx);
+        TC_REQUIRE_CONTEXT(ctx, obj);
         TC_REQUIRE_PTR(out_name);
-        if (!context_live(ctx))
-            return error(TC_ERROR_INVALID_HANDLE, "tc_context_device_name: the context is not live");
-        const std::string n = ctx->backend->device_name();
+        const std::string n = obj->backend->device_name();
         if (capacity < n.size() + 1)
             return error(TC_ERROR_CAPACITY_TOO_SMALL,
                          "tc_context_device_name: needs " + std::to_string(n.size() + 1) + " bytes");

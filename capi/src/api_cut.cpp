@@ -23,7 +23,7 @@ tc_status check_points(const float* pts, uint32_t count, uint32_t dims, const ch
 
 tc_status blade_cut(tc_cloth* cloth, const float* pts, uint32_t count, const float* blade, uint32_t* out,
                     bool rest, const char* fn) {
-    TC_REQUIRE_CLOTH(cloth);
+    TC_REQUIRE_CLOTH(cloth, co);
     if (tc_status s = check_points(pts, count, 3, fn)) return s;
     if (!blade) return error(TC_ERROR_NULL_POINTER, std::string(fn) + ": blade is NULL");
     if (!finite3(blade)) return error(TC_ERROR_NON_FINITE, std::string(fn) + ": blade is not finite");
@@ -31,7 +31,7 @@ tc_status blade_cut(tc_cloth* cloth, const float* pts, uint32_t count, const flo
     if (!(tc::length(b) > 0)) return error(TC_ERROR_INVALID_ARGUMENT, std::string(fn) + ": blade has zero length");
     std::vector<vec3> p(count);
     for (uint32_t i = 0; i < count; ++i) p[i] = vec3{pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]};
-    const uint32_t n = cloth->impl->cut(tc::knife_from_blade(p.data(), count, b), rest);
+    const uint32_t n = co->impl->cut(tc::knife_from_blade(p.data(), count, b), rest);
     if (out) *out = n;
     return TC_OK;
 }
@@ -55,7 +55,7 @@ TC_API tc_status tc_cloth_cut_rest(tc_cloth* cloth, const float* points_xyz, uin
 TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16], const float* points_ndc,
                                      uint32_t point_count, uint32_t* out_faces_cut_or_null) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(view_proj);
         for (int i = 0; i < 16; ++i)
             if (!std::isfinite(view_proj[i])) return error(TC_ERROR_NON_FINITE, "tc_cloth_cut_screen: view_proj is not finite");
@@ -65,7 +65,7 @@ TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
         tc::Knife k;
         if (!tc::knife_from_screen(view_proj, p.data(), point_count, k))
             return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_cut_screen: view_proj is singular");
-        const uint32_t n = cloth->impl->cut(k, false);
+        const uint32_t n = co->impl->cut(k, false);
         if (out_faces_cut_or_null) *out_faces_cut_or_null = n;
         return TC_OK;
     });
@@ -73,23 +73,23 @@ TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
 
 TC_API tc_status tc_cloth_piece_count(const tc_cloth* cloth, uint32_t* out_pieces) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_pieces);
-        *out_pieces = cloth->impl->pieces(nullptr);
+        *out_pieces = co->impl->pieces(nullptr);
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_read_piece_ids(const tc_cloth* cloth, uint32_t* out_ids, uint32_t capacity_vertices) {
     return guarded([&]() -> tc_status {
-        TC_REQUIRE_CLOTH(cloth);
+        TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_ids);
-        const uint32_t n = cloth->impl->vertex_count();
+        const uint32_t n = co->impl->vertex_count();
         if (capacity_vertices < n)
             return error(TC_ERROR_CAPACITY_TOO_SMALL, "tc_cloth_read_piece_ids: capacity " +
                                                           std::to_string(capacity_vertices) + " is less than the " +
                                                           std::to_string(n) + " vertices");
-        cloth->impl->pieces(out_ids);
+        co->impl->pieces(out_ids);
         return TC_OK;
     });
 }

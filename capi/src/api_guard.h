@@ -14,29 +14,30 @@
 #include "core/error.h"
 #include "tearcloth.h"
 
-struct tc_context {
+namespace tc::api {
+
+// The objects behind the handles.
+struct ContextObj {
     std::unique_ptr<tc::Backend> backend;
     std::unordered_set<tc_cloth*> cloths;
 };
-
-struct tc_cloth {
+struct ClothObj {
     tc_context* ctx = nullptr;
     std::unique_ptr<tc::Cloth> impl;
 };
 
-namespace tc::api {
-
 void set_error(const std::string& message);
-void clear_error();
 
-// Live-handle registry (thread-safe). A handle is only dereferenced after
-// it has been found here.
-void register_context(tc_context* c);
-void unregister_context(tc_context* c);
-bool context_live(const tc_context* c);
-void register_cloth(tc_cloth* c);
-void unregister_cloth(tc_cloth* c);
-bool cloth_live(const tc_cloth* c);
+// Handles are not addresses: each is a slot index and a generation, so a
+// destroyed handle stays invalid even when a new object takes its slot.
+// The tables are thread-safe; find() returns nullptr for a handle that is
+// not live, and the handle is never dereferenced.
+tc_context* add_context(std::unique_ptr<ContextObj> obj);
+ContextObj* find_context(const tc_context* h);
+std::unique_ptr<ContextObj> remove_context(const tc_context* h);
+tc_cloth* add_cloth(std::unique_ptr<ClothObj> obj);
+ClothObj* find_cloth(const tc_cloth* h);
+std::unique_ptr<ClothObj> remove_cloth(const tc_cloth* h);
 
 inline tc_status error(tc_status s, const std::string& message) {
     set_error(message);
@@ -46,9 +47,7 @@ inline tc_status error(tc_status s, const std::string& message) {
 template <class F>
 tc_status guarded(F&& f) noexcept {
     try {
-        const tc_status s = f();
-        if (s == TC_OK) clear_error();
-        return s;
+        return f();
     } catch (const tc::Error& e) {
         return error(e.status(), e.what());
     } catch (const std::bad_alloc&) {
@@ -66,13 +65,21 @@ tc_status guarded(F&& f) noexcept {
                                                                      " is NULL");                \
     } while (0)
 
-#define TC_REQUIRE_CLOTH(c)                                                                                    \
-    do {                                                                                                       \
-        if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(__func__) + ": cloth is NULL");   \
-        if (!::tc::api::cloth_live(c))                                                                         \
-            return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                   \
-                                    std::string(__func__) + ": the cloth handle is not live (destroyed or never made)"); \
-    } while (0)
+// Checks a cloth handle and binds its object to `obj`.
+#define TC_REQUIRE_CLOTH(c, obj)                                                                             \
+    if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(__func__) + ": cloth is NULL");     \
+    ::tc::api::ClothObj* obj = ::tc::api::find_cloth(c);                                                     \
+    if (!obj)                                                                                                \
+    return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                         \
+                            std::string(__func__) + ": the cloth handle is not live (destroyed or never made)")
+
+// Checks a context handle and binds its object to `obj`.
+#define TC_REQUIRE_CONTEXT(c, obj)                                                                           \
+    if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(__func__) + ": ctx is NULL");       \
+    ::tc::api::ContextObj* obj = ::tc::api::find_context(c);                                                 \
+    if (!obj)                                                                                                \
+    return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                         \
+                            std::string(__func__) + ": the context handle is not live (destroyed or never made)")
 
 // Copies a versioned desc: the host's struct_size bytes over the defaults.
 template <class T>

@@ -9,44 +9,81 @@ namespace tc::api {
 
 namespace {
 thread_local std::string g_last_error;
-std::mutex g_mutex;
-std::unordered_set<const void*>& live_contexts() {
-    static std::unordered_set<const void*> s;
-    return s;
+
+// Slot tables of live objects. A handle value is (generation << 32 | slot + 1)
+// (on 32-bit targets 12 and 20 bits), never 0.
+template <class T>
+class HandleTable {
+public:
+    uintptr_t add(std::unique_ptr<T> obj) {
+        std::lock_guard<std::mutex> l(mutex_);
+        uint32_t i;
+        if (!free_.empty()) {
+            i = free_.back();
+            free_.pop_back();
+        } else {
+            i = uint32_t(slots_.size());
+            if (i + 1 >= kMaxSlots) throw std::bad_alloc();
+            slots_.emplace_back();
+        }
+        Slot& s = slots_[i];
+        s.obj = std::move(obj);
+        s.gen = (s.gen + 1) & kGenMask;
+        if (s.gen == 0) s.gen = 1;
+        return (uintptr_t(s.gen) << kSlotBits) | uintptr_t(i + 1);
+    }
+    T* find(const void* h) {
+        std::lock_guard<std::mutex> l(mutex_);
+        Slot* s = slot(h);
+        return s ? s->obj.get() : nullptr;
+    }
+    std::unique_ptr<T> remove(const void* h) {
+        std::lock_guard<std::mutex> l(mutex_);
+        Slot* s = slot(h);
+        if (!s) return nullptr;
+        free_.push_back(uint32_t(s - slots_.data()));
+        return std::move(s->obj);
+    }
+
+private:
+    static constexpr unsigned kSlotBits = sizeof(uintptr_t) >= 8 ? 32 : 20;
+    static constexpr uint64_t kMaxSlots = uint64_t(1) << kSlotBits;
+    static constexpr uint32_t kGenMask = sizeof(uintptr_t) >= 8 ? 0xffffffffu : 0xfffu;
+    struct Slot {
+        std::unique_ptr<T> obj;
+        uint32_t gen = 0;
+    };
+    Slot* slot(const void* h) {
+        const uintptr_t v = reinterpret_cast<uintptr_t>(h);
+        const uintptr_t i = (v & (uintptr_t(kMaxSlots) - 1)) - 1;
+        const uint32_t gen = uint32_t(v >> kSlotBits);
+        if (i >= slots_.size()) return nullptr;
+        Slot& s = slots_[i];
+        return (s.obj && s.gen == gen) ? &s : nullptr;
+    }
+    std::mutex mutex_;
+    std::vector<Slot> slots_;
+    std::vector<uint32_t> free_;
+};
+
+HandleTable<ContextObj>& contexts() {
+    static HandleTable<ContextObj> t;
+    return t;
 }
-std::unordered_set<const void*>& live_cloths() {
-    static std::unordered_set<const void*> s;
-    return s;
+HandleTable<ClothObj>& cloths() {
+    static HandleTable<ClothObj> t;
+    return t;
 }
 }  // namespace
 
 void set_error(const std::string& m) { g_last_error = m; }
-void clear_error() {}
 
-void register_context(tc_context* c) {
-    std::lock_guard<std::mutex> l(g_mutex);
-    live_contexts().insert(c);
-}
-void unregister_context(tc_context* c) {
-    std::lock_guard<std::mutex> l(g_mutex);
-    live_contexts().erase(c);
-}
-bool context_live(const tc_context* c) {
-    std::lock_guard<std::mutex> l(g_mutex);
-    return live_contexts().count(c) != 0;
-}
-void register_cloth(tc_cloth* c) {
-    std::lock_guard<std::mutex> l(g_mutex);
-    live_cloths().insert(c);
-}
-void unregister_cloth(tc_cloth* c) {
-    std::lock_guard<std::mutex> l(g_mutex);
-    live_cloths().erase(c);
-}
-bool cloth_live(const tc_cloth* c) {
-    std::lock_guard<std::mutex> l(g_mutex);
-    return live_cloths().count(c) != 0;
-}
+tc_context* add_context(std::unique_ptr<ContextObj> o) { return reinterpret_cast<tc_context*>(contexts().add(std::move(o))); }
+ContextObj* find_context(const tc_context* h) { return contexts().find(h); }
+std::unique_ptr<ContextObj> remove_context(const tc_context* h) { return contexts().remove(h); }
+tc_cloth* add_cloth(std::unique_ptr<ClothObj> o) { return reinterpret_cast<tc_cloth*>(cloths().add(std::move(o))); }
+ClothObj* find_cloth(const tc_cloth* h) { return cloths().find(h); }
+std::unique_ptr<ClothObj> remove_cloth(const tc_cloth* h) { return cloths().remove(h); }
 
 bool finite3(const float* p) { return std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2]); }
 
