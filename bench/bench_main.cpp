@@ -23,7 +23,8 @@ namespace {
 
 struct Options {
     std::string backend = "both", scenes = "", json_path = "bench.json";
-    int threads = 0, iterations = 40, frames = 120, reps = 5;
+    int threads = 0, iterations = 8, frames = 120, reps = 5;
+    int cpu_frames = 20, cpu_reps = 1;  // the CPU is a thousand times slower: fewer samples
     uint32_t sweep_max = 2000000, cpu_sweep_max = 160000;
 };
 
@@ -131,12 +132,12 @@ struct Bench {
             E = uint32_t(c->snapshot().edges.size() / 2);
         }
         const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames);
-        const double floor = opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
+        const double floor = double(params().substeps) * opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
         print_row(label, faces, st, &ct, &fr, floor, tcb::summarize(launches).median);
         out.push_back(json{{"backend", name},
                            {"scene", label},
                            {"faces", faces},
-                           {"iterations", opt.iterations},
+                           {"iterations", opt.iterations}, {"substeps", params().substeps},
                            {"step", summary_json(st)},
                            {"step_launches", tcb::summarize(launches).median},
                            {"step_floor_ms", floor * 1e3},
@@ -171,7 +172,7 @@ struct Bench {
         out.push_back(json{{"backend", name},
                            {"scene", "17 drag cut"},
                            {"faces", faces},
-                           {"iterations", opt.iterations},
+                           {"iterations", opt.iterations}, {"substeps", params().substeps},
                            {"frames", F},
                            {"step", summary_json(st)},
                            {"cut", cs.to_json()},
@@ -195,13 +196,13 @@ struct Bench {
             for (float x : {0.31f, 0.52f, 0.73f}) cuts.push_back(timed_cut(*c, tcb::vertical_knife(x), true, cs));
             const size_t peak = be->stats().peak_bytes - base;
             const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts);
-            const double floor = opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
+            const double floor = double(params().substeps) * opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
             print_row("sweep", faces, st, &ct, nullptr, floor, tcb::summarize(launches).median);
             out.push_back(json{{"backend", name},
                                {"scene", "sweep"},
                                {"faces", faces},
                                {"vertices", V},
-                               {"iterations", opt.iterations},
+                               {"iterations", opt.iterations}, {"substeps", params().substeps},
                                {"step", summary_json(st)},
                                {"step_floor_ms", floor * 1e3},
                                {"step_launches", tcb::summarize(launches).median},
@@ -220,9 +221,11 @@ int main(int argc, char** argv) {
     CLI::App app{"tearcloth benchmark: the paper's Table 2 scenes and a scale sweep"};
     app.add_option("--backend", opt.backend, "cuda, cpu or both")->check(CLI::IsMember({"cuda", "cpu", "both"}));
     app.add_option("--threads", opt.threads, "CPU backend threads (0 = all)");
-    app.add_option("--iterations", opt.iterations, "solver iterations per step");
+    app.add_option("--iterations", opt.iterations, "solver iterations per substep (10 substeps a frame)");
     app.add_option("--frames", opt.frames, "frames of the drag-cut scene");
     app.add_option("--reps", opt.reps, "repetitions of scene 16");
+    app.add_option("--cpu-frames", opt.cpu_frames, "frames of the drag-cut scene on the CPU");
+    app.add_option("--cpu-reps", opt.cpu_reps, "repetitions of scene 16 on the CPU");
     app.add_option("--sweep-max", opt.sweep_max, "largest sweep size on the GPU (faces)");
     app.add_option("--cpu-sweep-max", opt.cpu_sweep_max, "largest sweep size on the CPU (faces)");
     app.add_option("--scenes", opt.scenes, "folder with cloth_*.obj");
@@ -241,6 +244,10 @@ int main(int argc, char** argv) {
             Bench bench;
             bench.opt = opt;
             bench.name = b;
+            if (b == "cpu") {
+                bench.opt.frames = opt.cpu_frames;
+                bench.opt.reps = opt.cpu_reps;
+            }
             if (b == "cuda") {
                 if (!tc::cuda_backend_available()) {
                     std::printf("cuda   (no CUDA device: skipped)\n");

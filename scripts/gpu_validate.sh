@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Runs every test suite on the CUDA backend of a real GPU, compares the CPU
+# and GPU backends, checks memory with compute-sanitizer and runs the
+# benchmark and the sample on the GPU. For any CUDA machine: needs nvcc,
+# CMake, ninja and Python with numpy, pybind11 and pytest; the other
+# dependencies come from the system or from TC_DEPS_DIR
+# (scripts/prepare_device_deps.sh fills .deps/ for machines without them).
+#
+#   OUT=gpu-out scripts/gpu_validate.sh     # logs and results under $OUT
+set -uo pipefail
+cd "$(dirname "$0")/.."
+OUT=${OUT:-gpu-out}
+mkdir -p "$OUT"
+DEPS=${TC_DEPS_DIR:-$PWD/.deps}
+SCENES=${TC_SCENES_DIR:-$DEPS/scenes}
+[ -d "$SCENES" ] || SCENES=$PWD/../shared/scenes
+ARCH=${TC_CUDA_ARCHITECTURES:-native}
+BUILD=${BUILD_DIR:-build-gpu}
+summary=$OUT/summary.txt
+: >"$summary"
+note() { echo "$*" | tee -a "$summary"; }
+
+note "== $(date -u) commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>&1 | sed 's/^/gpu: /' | tee -a "$summary"
+nvcc --version | tail -1 | sed 's/^/nvcc: /' | tee -a "$summary"
+
+t0=$(date +%s)
+if ! { cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DTC_WITH_CUDA=ON \
+        -DTC_CUDA_ARCHITECTURES="$ARCH" -DTC_DEPS_DIR="$DEPS" -DTC_SCENES_DIR="$SCENES" \
+        -DPython_EXECUTABLE="$(command -v python3)" &&
+       cmake --build "$BUILD" -j "$(nproc)"; } >"$OUT/build.log" 2>&1; then
+  note "BUILD FAILED (see build.log)"
+  tail -40 "$OUT/build.log"
+  exit 1
+fi
+note "build: $(( $(date +%s) - t0 )) s"
+
+export TC_SCENES_DIR=$SCENES
+status=0
+for backend in cuda cpu; do
+  TC_TEST_BACKEND=$backend ctest --test-dir "$BUILD" --output-on-failure >"$OUT/ctest_$backend.log" 2>&1 || status=1
+  note "ctest ($backend backend): $(grep -E 'tests passed|tests failed' "$OUT/ctest_$backend.log" | tail -1)"
+done
+# per-suite lines and anything skipped or failed, for the record
+grep -hE "^ *[0-9]+/[0-9]+ Test|SKIPPED|FAILED" "$OUT/ctest_cuda.log" | head -40 >>"$summary"
+
+if command -v compute-sanitizer >/dev/null; then
+  TC_TEST_BACKEND=cuda compute-sanitizer --tool memcheck --error-exitcode 9 \
+    "$BUILD/tests/remesh/remesh_tests" --gtest_filter='FacePatterns*:CutBasic*:CutSimulation.Cut*' \
+    >"$OUT/sanitizer.log" 2>&1
+  note "compute-sanitizer memcheck (cuts and steps on the GPU): exit $? ($(grep -E 'ERROR SUMMARY' "$OUT/sanitizer.log" | tail -1))"
+fi
+
+"$BUILD/bench/tearcloth_bench" --backend both --threads "${BENCH_CPU_THREADS:-2}" --cpu-sweep-max 40000 --scenes "$SCENES" \
+  --json "$OUT/bench.json" >"$OUT/bench.txt" 2>&1 || status=1
+cat "$OUT/bench.txt" | tee -a "$summary"
+
+"$BUILD/sample_host/tearcloth_sample" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$OUT" \
+  >"$OUT/sample.txt" 2>&1 || status=1
+grep -E "device|frame|sanity" "$OUT/sample.txt" | tee -a "$summary"
+rm -f "$OUT/curtain.obj"
+note "== done, status $status"
+exit $status
