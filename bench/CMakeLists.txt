@@ -3,16 +3,14 @@
 # links the static library rather than the plugin.
 find_path(TC_JSON_DIR nlohmann/json.hpp PATHS ${TC_DEPS_DIR} /usr/include NO_DEFAULT_PATH)
 find_path(TC_BENCH_CLI11_DIR CLI/CLI.hpp PATHS ${TC_DEPS_DIR} /usr/include NO_DEFAULT_PATH)
-if(NOT TC_JSON_DIR OR NOT TC_BENCH_CLI11_DIR OR NOT TC_TINYOBJ_DIR)
-  message(WARNING "tearcloth: not building tearcloth_bench (needs nlohmann/json.hpp, CLI11 and tiny_obj_loader.h)")
+if(NOT TC_JSON_DIR OR NOT TC_BENCH_CLI11_DIR OR NOT TARGET tc_sample_support)
+  message(WARNING "tearcloth: not building tearcloth_bench (needs nlohmann/json.hpp, CLI11 and the sample's support library)")
   return()
 endif()
 get_filename_component(TC_BENCH_SCENES ${PROJECT_SOURCE_DIR}/../shared/scenes ABSOLUTE)
 add_executable(tearcloth_bench
   bench_main.cpp
-  bench_scenes.cpp
-  ${PROJECT_SOURCE_DIR}/sample_host/obj_io.cpp)
-target_include_directories(tearcloth_bench PRIVATE
-  ${PROJECT_SOURCE_DIR}/sample_host ${TC_JSON_DIR} ${TC_BENCH_CLI11_DIR} ${TC_TINYOBJ_DIR})
-target_link_libraries(tearcloth_bench PRIVATE tearcloth_static)
+  bench_scenes.cpp)
+target_include_directories(tearcloth_bench PRIVATE ${TC_JSON_DIR} ${TC_BENCH_CLI11_DIR})
+target_link_libraries(tearcloth_bench PRIVATE tearcloth_static tc_sample_support)
 target_compile_definitions(tearcloth_bench PRIVATE TC_BENCH_SCENES_DIR="${TC_BENCH_SCENES}")

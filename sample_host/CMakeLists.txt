@@ -17,13 +17,19 @@ if(_tc_sample_missing)
   return()
 endif()
 
-add_executable(tearcloth_sample
-  main.cpp
-  obj_io.cpp
-  render_png.cpp)
-target_include_directories(tearcloth_sample PRIVATE
+# OBJ input/output and the PNG renderer, shared by the samples and the bench.
+add_library(tc_sample_support STATIC obj_io.cpp render_png.cpp)
+target_include_directories(tc_sample_support PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${TC_STB_DIR} ${TC_TINYOBJ_DIR} ${TC_CLI11_DIR})
-target_link_libraries(tearcloth_sample PRIVATE tearcloth)
+
+add_executable(tearcloth_sample main.cpp)
+target_link_libraries(tearcloth_sample PRIVATE tearcloth tc_sample_support)
+
+# The paper's scene 16: a hanging cloth cut in six directions, as a picture.
+add_executable(tearcloth_scene16 scene16.cpp)
+target_link_libraries(tearcloth_scene16 PRIVATE tearcloth tc_sample_support)
+get_filename_component(_tc_scenes ${PROJECT_SOURCE_DIR}/../shared/scenes ABSOLUTE)
+target_compile_definitions(tearcloth_scene16 PRIVATE TC_SAMPLE_SCENES_DIR="${_tc_scenes}")
 # The default scene, if the shared scenes sit next to the source tree.
 target_compile_definitions(tearcloth_sample PRIVATE
   TC_SAMPLE_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/../shared/scenes/cloth_9022.obj")

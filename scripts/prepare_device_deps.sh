@@ -12,6 +12,7 @@ cp -r /usr/src/googletest .deps/googletest
 cp -r /usr/include/CLI .deps/CLI
 cp /usr/include/stb/stb_image_write.h .deps/stb/
 cp /usr/include/tiny_obj_loader.h .deps/
+cp -r /usr/include/nlohmann .deps/nlohmann
 scenes=${TC_SCENES_DIR:-../shared/scenes}
 if [ -d "$scenes" ]; then cp -r "$scenes" .deps/scenes; fi
 du -sh .deps
