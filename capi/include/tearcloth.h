@@ -196,7 +196,9 @@ TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr
 
 /* ------------------------------------------------------------ read-back */
 
-TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count, uint32_t* out_index_count);
+/* Either output may be NULL, not both. */
+TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count_or_null,
+                                 uint32_t* out_index_count_or_null);
 /* Each fills a caller-owned buffer of at least the cloth's vertex count
  * (xyz or uv per vertex) or index count; a smaller capacity fails. */
 TC_API tc_status tc_cloth_read_positions(const tc_cloth* cloth, float* out_xyz, uint32_t capacity_vertices);

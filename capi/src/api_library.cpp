@@ -10,9 +10,11 @@ namespace tc::api {
 namespace {
 thread_local std::string g_last_error;
 
-// Slot tables of live objects. A handle value is (generation << 32 | slot + 1)
-// (on 32-bit targets 12 and 20 bits), never 0.
-template <class T>
+// Slot tables of live objects. A handle value is kind | generation | slot + 1:
+// the top bit tells contexts (1) from cloths (0), then 31 bits of generation
+// and 32 of slot (on 32-bit targets 11 and 20). Never 0, and a handle of one
+// kind is never a live handle of the other.
+template <class T, unsigned Kind>
 class HandleTable {
 public:
     uintptr_t add(std::unique_ptr<T> obj) {
@@ -30,7 +32,7 @@ public:
         s.obj = std::move(obj);
         s.gen = (s.gen + 1) & kGenMask;
         if (s.gen == 0) s.gen = 1;
-        return (uintptr_t(s.gen) << kSlotBits) | uintptr_t(i + 1);
+        return kKindBit | (uintptr_t(s.gen) << kSlotBits) | uintptr_t(i + 1);
     }
     T* find(const void* h) {
         std::lock_guard<std::mutex> l(mutex_);
@@ -48,15 +50,17 @@ public:
 private:
     static constexpr unsigned kSlotBits = sizeof(uintptr_t) >= 8 ? 32 : 20;
     static constexpr uint64_t kMaxSlots = uint64_t(1) << kSlotBits;
-    static constexpr uint32_t kGenMask = sizeof(uintptr_t) >= 8 ? 0xffffffffu : 0xfffu;
+    static constexpr uint32_t kGenMask = sizeof(uintptr_t) >= 8 ? 0x7fffffffu : 0x7ffu;
+    static constexpr uintptr_t kKindBit = uintptr_t(Kind) << (sizeof(uintptr_t) * 8 - 1);
     struct Slot {
         std::unique_ptr<T> obj;
         uint32_t gen = 0;
     };
     Slot* slot(const void* h) {
         const uintptr_t v = reinterpret_cast<uintptr_t>(h);
+        if ((v & (uintptr_t(1) << (sizeof(uintptr_t) * 8 - 1))) != kKindBit) return nullptr;
         const uintptr_t i = (v & (uintptr_t(kMaxSlots) - 1)) - 1;
-        const uint32_t gen = uint32_t(v >> kSlotBits);
+        const uint32_t gen = uint32_t(v >> kSlotBits) & kGenMask;
         if (i >= slots_.size()) return nullptr;
         Slot& s = slots_[i];
         return (s.obj && s.gen == gen) ? &s : nullptr;
@@ -66,12 +70,12 @@ private:
     std::vector<uint32_t> free_;
 };
 
-HandleTable<ContextObj>& contexts() {
-    static HandleTable<ContextObj> t;
+HandleTable<ContextObj, 1>& contexts() {
+    static HandleTable<ContextObj, 1> t;
     return t;
 }
-HandleTable<ClothObj>& cloths() {
-    static HandleTable<ClothObj> t;
+HandleTable<ClothObj, 0>& cloths() {
+    static HandleTable<ClothObj, 0> t;
     return t;
 }
 }  // namespace

@@ -1,0 +1,41 @@
+# C API contract tests: a pure consumer of the public header tearcloth.h,
+# linked only to the shared plugin. The backend comes from the environment
+# variable TC_TEST_BACKEND ("cpu", the default, or "cuda").
+
+# std::thread (the per-thread tc_last_error and the threading rules).
+find_package(Threads REQUIRED)
+
+add_executable(capi_tests
+  test_main.cpp
+  test_library.cpp
+  test_context.cpp
+  test_handles.cpp
+  test_grid.cpp
+  test_mesh.cpp
+  test_desc.cpp
+  test_step.cpp
+  test_pins.cpp
+  test_colliders.cpp
+  test_readback.cpp
+  test_cut.cpp)
+target_include_directories(capi_tests PRIVATE ${TC_CATCH2_DIR})
+target_link_libraries(capi_tests PRIVATE tearcloth Threads::Threads)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(capi_tests PRIVATE -Wall -Wextra)
+endif()
+add_test(NAME capi_tests COMMAND capi_tests)
+
+# The header must compile as strict C99 with every warning an error.
+add_executable(capi_c99_check header_c99.c)
+set_source_files_properties(header_c99.c PROPERTIES LANGUAGE C)
+set_target_properties(capi_c99_check PROPERTIES
+  C_STANDARD 99
+  C_STANDARD_REQUIRED ON
+  C_EXTENSIONS OFF
+  LINKER_LANGUAGE C)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(header_c99.c PROPERTIES
+    COMPILE_OPTIONS "-Wall;-Wextra;-pedantic;-Werror")
+endif()
+target_link_libraries(capi_c99_check PRIVATE tearcloth)
+add_test(NAME capi_c99_check COMMAND capi_c99_check)

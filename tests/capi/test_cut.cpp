@@ -1,0 +1,283 @@
+// test_cut.cpp - the cutting API's argument checks, knives that miss, the
+// piece queries of an uncut cloth, and (once cutting lands) the result of a
+// cut straight across.
+#include "capi_test_util.h"
+
+using namespace tct;
+
+namespace {
+
+// The 8x8 test cloth of this file: 1 m square in the XY plane centred on the
+// origin, so that its NDC image under the identity matrix is inside [-1, 1].
+tc_grid_desc centred_grid(uint32_t res = 8) {
+    tc_grid_desc g = grid_desc(res, res);
+    g.origin[0] = -0.5f;
+    g.origin[1] = -0.5f;
+    return g;
+}
+
+const float kIdentity[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+const float kBlade[3] = {0.0f, 0.0f, 0.1f};
+constexpr uint32_t kUntouched = 0xabcdef01u;
+
+using BladeCut = tc_status (*)(tc_cloth*, const float*, uint32_t, const float*, uint32_t*);
+
+}  // namespace
+
+TEST_CASE("tc_cloth_cut and tc_cloth_cut_rest check their arguments", "[cut]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, centred_grid());
+    step(c, 2);
+    const float pts[9] = {-0.7f, 0.03f, 0.0f, 0.0f, 0.03f, 0.0f, 0.7f, 0.03f, 0.0f};
+    for (BladeCut fn : {BladeCut(tc_cloth_cut), BladeCut(tc_cloth_cut_rest)}) {
+        INFO((fn == BladeCut(tc_cloth_cut) ? "tc_cloth_cut" : "tc_cloth_cut_rest"));
+        uint32_t faces = kUntouched;
+        TC_CHECK_FAILS_UNCHANGED(c, fn(c, pts, 0, kBlade, &faces), TC_ERROR_INVALID_ARGUMENT);
+        TC_CHECK_FAILS_UNCHANGED(c, fn(c, pts, 1, kBlade, &faces), TC_ERROR_INVALID_ARGUMENT);
+        TC_CHECK_FAILS_UNCHANGED(c, fn(c, nullptr, 3, kBlade, &faces), TC_ERROR_NULL_POINTER);
+        TC_CHECK_FAILS_UNCHANGED(c, fn(c, pts, 3, nullptr, &faces), TC_ERROR_NULL_POINTER);
+        for (int k = 0; k < 9; ++k) {
+            float bad[9];
+            std::memcpy(bad, pts, sizeof bad);
+            bad[k] = k % 2 ? kNaN : kInf;
+            INFO("point component " << k << " = " << bad[k]);
+            TC_CHECK_FAILS_UNCHANGED(c, fn(c, bad, 3, kBlade, &faces), TC_ERROR_NON_FINITE);
+        }
+        for (int k = 0; k < 3; ++k) {
+            float b[3] = {0.0f, 0.0f, 0.1f};
+            b[k] = kNaN;
+            INFO("blade component " << k << " = NaN");
+            TC_CHECK_FAILS_UNCHANGED(c, fn(c, pts, 3, b, &faces), TC_ERROR_NON_FINITE);
+        }
+        const float zero[3] = {0.0f, 0.0f, 0.0f};
+        TC_CHECK_FAILS_UNCHANGED(c, fn(c, pts, 3, zero, &faces), TC_ERROR_INVALID_ARGUMENT);
+        CHECK(faces == kUntouched);  // no failing call wrote it
+    }
+}
+
+TEST_CASE("tc_cloth_cut_screen checks its arguments", "[cut]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, centred_grid());
+    const float pts[4] = {-0.9f, 0.03f, 0.9f, 0.03f};
+    uint32_t faces = kUntouched;
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, nullptr, pts, 2, &faces), TC_ERROR_NULL_POINTER);
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, kIdentity, nullptr, 2, &faces), TC_ERROR_NULL_POINTER);
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, kIdentity, pts, 0, &faces), TC_ERROR_INVALID_ARGUMENT);
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, kIdentity, pts, 1, &faces), TC_ERROR_INVALID_ARGUMENT);
+    for (int k = 0; k < 4; ++k) {
+        float bad[4];
+        std::memcpy(bad, pts, sizeof bad);
+        bad[k] = kNaN;
+        INFO("point component " << k);
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, kIdentity, bad, 2, &faces), TC_ERROR_NON_FINITE);
+    }
+    float m[16];
+    std::memcpy(m, kIdentity, sizeof m);
+    m[5] = kNaN;
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, m, pts, 2, &faces), TC_ERROR_NON_FINITE);
+    const float zero[16] = {};
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, zero, pts, 2, &faces), TC_ERROR_INVALID_ARGUMENT);
+    std::memcpy(m, kIdentity, sizeof m);
+    m[10] = 0.0f;  // rank 3: singular as well
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, m, pts, 2, &faces), TC_ERROR_INVALID_ARGUMENT);
+    CHECK(faces == kUntouched);
+}
+
+TEST_CASE("a knife that misses the cloth changes nothing", "[cut]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, centred_grid());
+    step(c, 1);
+    const Snapshot before = snapshot(c);
+    const float far_pts[6] = {5.0f, 5.0f, 0.0f, 6.0f, 5.0f, 0.0f};
+    // a knife over the cloth whose blade is too short to reach its plane
+    const float above[6] = {-0.7f, 0.03f, 1.0f, 0.7f, 0.03f, 1.0f};
+
+    uint32_t faces = kUntouched;
+    TC_CHECK_OK(tc_cloth_cut(c, far_pts, 2, kBlade, &faces));
+    CHECK(faces == 0u);
+    faces = kUntouched;
+    TC_CHECK_OK(tc_cloth_cut(c, above, 2, kBlade, &faces));
+    CHECK(faces == 0u);
+    TC_CHECK_OK(tc_cloth_cut(c, far_pts, 2, kBlade, nullptr));  // the count is optional
+    faces = kUntouched;
+    TC_CHECK_OK(tc_cloth_cut_rest(c, far_pts, 2, kBlade, &faces));
+    CHECK(faces == 0u);
+    // screen space, identity camera: the cloth covers [-0.5, 0.5]^2 of NDC
+    const float corner_ndc[4] = {-0.95f, -0.95f, -0.7f, -0.95f};
+    faces = kUntouched;
+    TC_CHECK_OK(tc_cloth_cut_screen(c, kIdentity, corner_ndc, 2, &faces));
+    CHECK(faces == 0u);
+    TC_CHECK_OK(tc_cloth_cut_screen(c, kIdentity, corner_ndc, 2, nullptr));
+
+    check_same(before, snapshot(c));
+    CHECK(piece_count(c) == 1u);
+}
+
+TEST_CASE("an uncut cloth is one piece", "[cut][pieces]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, centred_grid());
+    CHECK(piece_count(c) == 1u);
+    const std::vector<uint32_t> ids = piece_ids(c);
+    CHECK(ids.size() == 81u);
+    for (uint32_t id : ids) CHECK(id == 0u);
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_piece_count(c, nullptr), TC_ERROR_NULL_POINTER);
+    std::vector<uint32_t> buf(81, kUntouched);
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_read_piece_ids(c, buf.data(), 80), TC_ERROR_CAPACITY_TOO_SMALL);
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_read_piece_ids(c, buf.data(), 0), TC_ERROR_CAPACITY_TOO_SMALL);
+    for (uint32_t w : buf) CHECK(w == kUntouched);
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_read_piece_ids(c, nullptr, 81), TC_ERROR_NULL_POINTER);
+}
+
+namespace {
+
+// What a cut straight across the cloth (between rows 4 and 5 of vertices)
+// must have done, once cutting is implemented.
+void check_cut_across(tc_cloth* c, const Snapshot& before, uint32_t faces) {
+    const Snapshot after = snapshot(c);
+    CHECK(faces >= 8u);  // at least one row of quads' worth of faces
+    CHECK(after.vertices > before.vertices);
+    CHECK(after.index_count > before.index_count);
+    CHECK(after.index_count % 3 == 0u);
+    for (uint32_t i : after.idx) REQUIRE(i < after.vertices);
+    // old vertex indices keep their meaning: same position, rest position and uv
+    for (uint32_t k = 0; k < before.vertices; ++k) {
+        CHECK(length(at(after.x, k) - at(before.x, k)) < 1e-6);
+        CHECK(length(at(after.rest, k) - at(before.rest, k)) < 1e-6);
+        CHECK(after.uv[2 * k] == before.uv[2 * k]);
+        CHECK(after.uv[2 * k + 1] == before.uv[2 * k + 1]);
+    }
+    // the rest area is unchanged and every triangle still faces +z
+    double area = 0;
+    for (uint32_t f = 0; f < after.index_count / 3; ++f) {
+        const V3 a = at(after.rest, after.idx[3 * f]), b = at(after.rest, after.idx[3 * f + 1]),
+                 cc = at(after.rest, after.idx[3 * f + 2]);
+        const V3 n = cross(b - a, cc - a);
+        CHECK(n.z > 0.0);
+        area += 0.5 * length(n);
+    }
+    CHECK(area == Approx(1.0).epsilon(1e-4));
+    // two pieces, numbered by their lowest vertex: the lower half holds vertex 0
+    CHECK(piece_count(c) == 2u);
+    const std::vector<uint32_t> ids = piece_ids(c);
+    for (uint32_t k = 0; k < before.vertices; ++k) {
+        const double y = at(before.rest, k).y;
+        if (y < 0.0) CHECK(ids[k] == 0u);
+        if (y > 0.1) CHECK(ids[k] == 1u);
+    }
+    // the read functions follow the new counts
+    std::vector<float> buf(3 * size_t(after.vertices), 0.0f);
+    TC_CHECK_FAILS(tc_cloth_read_positions(c, buf.data(), before.vertices), TC_ERROR_CAPACITY_TOO_SMALL);
+    TC_CHECK_OK(tc_cloth_read_positions(c, buf.data(), after.vertices));
+    // and it still simulates
+    step(c, 3);
+    CHECK(all_finite(positions(c)));
+    for (float f : normals(c)) CHECK(std::isfinite(f));
+}
+
+}  // namespace
+
+TEST_CASE("a cut straight across splits the cloth in two (once cutting lands)", "[cut]") {
+    Context ctx;
+    const tc_cloth_desc still = no_gravity_desc();
+    tc_cloth* c = make_grid(ctx, centred_grid(), &still);
+    const Snapshot before = snapshot(c);
+    const float across[6] = {-0.8f, 0.03f, 0.0f, 0.8f, 0.03f, 0.0f};
+    uint32_t faces = kUntouched;
+
+    SECTION("world space") {
+        TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, kBlade, &faces));
+    }
+    SECTION("rest space") {
+        TC_REQUIRE_OK(tc_cloth_cut_rest(c, across, 2, kBlade, &faces));
+    }
+    SECTION("screen space") {
+        const float ndc[4] = {-0.9f, 0.03f, 0.9f, 0.03f};
+        TC_REQUIRE_OK(tc_cloth_cut_screen(c, kIdentity, ndc, 2, &faces));
+    }
+    REQUIRE(faces != kUntouched);
+    if (faces == 0) {
+        WARN("the cut reported 0 faces cut: cutting is not implemented yet; checking only that nothing changed");
+        check_same(before, snapshot(c));
+        CHECK(piece_count(c) == 1u);
+    } else {
+        check_cut_across(c, before, faces);
+    }
+}
+
+TEST_CASE("a slit that ends inside the cloth keeps it in one piece", "[cut]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, centred_grid());
+    const float slit[6] = {-0.2f, 0.03f, 0.0f, 0.2f, 0.03f, 0.0f};
+    uint32_t faces = kUntouched;
+    TC_REQUIRE_OK(tc_cloth_cut(c, slit, 2, kBlade, &faces));
+    if (faces == 0) {
+        WARN("the slit reported 0 faces cut: cutting is not implemented yet");
+        return;
+    }
+    CHECK(faces < 81u * 2u);
+    uint32_t V = 0, I = 0;
+    TC_REQUIRE_OK(tc_cloth_counts(c, &V, &I));
+    CHECK(V > 81u);
+    CHECK(I > 8u * 8u * 6u);
+    for (uint32_t i : indices(c)) REQUIRE(i < V);
+    CHECK(piece_count(c) == 1u);
+    for (uint32_t id : piece_ids(c)) CHECK(id == 0u);
+    step(c, 5);
+    CHECK(all_finite(positions(c)));
+}
+
+TEST_CASE("copies of a pinned vertex made by a cut stay pinned", "[cut][pin]") {
+    Context ctx;
+    tc_cloth_desc d = cloth_desc();
+    d.cut_snap = 0.45f;  // the knife at y = 0.03 then passes through the nodes of row 4 (y = 0)
+    tc_cloth* c = make_grid(ctx, centred_grid(), &d);
+    const uint32_t kCentre = 40;  // at (0, 0, 0)
+    const float target[3] = {0.0f, 0.0f, 0.0f};
+    TC_REQUIRE_OK(tc_cloth_pin(c, kCentre, target));
+    const float across[6] = {-0.8f, 0.03f, 0.0f, 0.8f, 0.03f, 0.0f};
+    uint32_t faces = 0;
+    TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, kBlade, &faces));
+    if (faces == 0) {
+        WARN("the cut reported 0 faces cut: cutting is not implemented yet");
+        return;
+    }
+    REQUIRE(piece_count(c) == 2u);
+    const std::vector<float> rest = rest_positions(c);
+    std::vector<uint32_t> copies;
+    for (uint32_t k = 81; k < rest.size() / 3; ++k)
+        if (length(at(rest, k) - at(rest, kCentre)) < 1e-6) copies.push_back(k);
+    REQUIRE(copies.size() >= 1u);
+    step(c, 30);
+    const std::vector<float> x = positions(c);
+    const std::vector<uint32_t> ids = piece_ids(c);
+    copies.push_back(kCentre);
+    for (uint32_t k : copies) {
+        INFO("vertex " << k << " of piece " << ids[k]);
+        CHECK(x[3 * k] == target[0]);
+        CHECK(x[3 * k + 1] == target[1]);
+        CHECK(x[3 * k + 2] == target[2]);
+    }
+    // both pieces hang from the pin: neither fell away
+    for (uint32_t k = 0; k < x.size() / 3; ++k) CHECK(length(at(x, k)) < 1.0);
+}
+
+TEST_CASE("tc_cloth_cut_rest cuts the rest shape wherever the cloth has gone", "[cut]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, centred_grid());
+    step(c, 30);  // it has fallen about a metre
+    const float across[6] = {-0.8f, 0.03f, 0.0f, 0.8f, 0.03f, 0.0f};
+    const Snapshot before = snapshot(c);
+    uint32_t faces = kUntouched;
+    TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, kBlade, &faces));
+    CHECK(faces == 0u);  // in world space the knife is above the cloth now
+    check_same(before, snapshot(c));
+    faces = kUntouched;
+    TC_REQUIRE_OK(tc_cloth_cut_rest(c, across, 2, kBlade, &faces));
+    if (faces == 0) {
+        WARN("the rest-space cut reported 0 faces cut: cutting is not implemented yet");
+        check_same(before, snapshot(c));
+        return;
+    }
+    CHECK(piece_count(c) == 2u);
+    CHECK(vertex_count(c) > before.vertices);
+}
