@@ -37,12 +37,24 @@ note "build: $(( $(date +%s) - t0 )) s"
 
 export TC_SCENES_DIR=$SCENES
 status=0
-for backend in cuda cpu; do
-  TC_TEST_BACKEND=$backend ctest --test-dir "$BUILD" --output-on-failure >"$OUT/ctest_$backend.log" 2>&1 || status=1
-  note "ctest ($backend backend): $(grep -E 'tests passed|tests failed' "$OUT/ctest_$backend.log" | tail -1)"
-done
-# per-suite lines and anything skipped or failed, for the record
-grep -hE "^ *[0-9]+/[0-9]+ Test|SKIPPED|FAILED" "$OUT/ctest_cuda.log" | head -40 >>"$summary"
+run_ctest() {  # backend
+  TC_TEST_BACKEND=$1 ctest --test-dir "$BUILD" --output-on-failure --timeout 400 >"$OUT/ctest_$1.log" 2>&1 || status=1
+  note "ctest ($1 backend): $(grep -E 'tests passed|tests failed' "$OUT/ctest_$1.log" | tail -1)"
+  grep -hE "^ *[0-9]+/[0-9]+ Test|SKIPPED|FAILED|Failure" "$OUT/ctest_$1.log" | head -30 >>"$summary"
+}
+run_ctest cuda
+
+"$BUILD/bench/tearcloth_bench" --backend both --threads "${BENCH_CPU_THREADS:-2}" --cpu-sweep-max 40000 \
+  --scenes "$SCENES" --json "$OUT/bench.json" >"$OUT/bench.txt" 2>&1 || status=1
+cat "$OUT/bench.txt" | tee -a "$summary"
+
+"$BUILD/sample_host/tearcloth_scene16" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$OUT" \
+  >"$OUT/scene16.txt" 2>&1 || status=1
+cat "$OUT/scene16.txt" | tee -a "$summary"
+"$BUILD/sample_host/tearcloth_sample" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$OUT" \
+  >"$OUT/sample.txt" 2>&1 || status=1
+grep -E "device|frame|step|sanity" "$OUT/sample.txt" | tee -a "$summary"
+rm -f "$OUT/curtain.obj" "$OUT/curtain.png"
 
 if command -v compute-sanitizer >/dev/null; then
   TC_TEST_BACKEND=cuda compute-sanitizer --tool memcheck --error-exitcode 9 \
@@ -50,14 +62,6 @@ if command -v compute-sanitizer >/dev/null; then
     >"$OUT/sanitizer.log" 2>&1
   note "compute-sanitizer memcheck (cuts and steps on the GPU): exit $? ($(grep -E 'ERROR SUMMARY' "$OUT/sanitizer.log" | tail -1))"
 fi
-
-"$BUILD/bench/tearcloth_bench" --backend both --threads "${BENCH_CPU_THREADS:-2}" --cpu-sweep-max 40000 --scenes "$SCENES" \
-  --json "$OUT/bench.json" >"$OUT/bench.txt" 2>&1 || status=1
-cat "$OUT/bench.txt" | tee -a "$summary"
-
-"$BUILD/sample_host/tearcloth_sample" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$OUT" \
-  >"$OUT/sample.txt" 2>&1 || status=1
-grep -E "device|frame|sanity" "$OUT/sample.txt" | tee -a "$summary"
-rm -f "$OUT/curtain.obj"
+run_ctest cpu
 note "== done, status $status"
 exit $status
