@@ -11,11 +11,13 @@ set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-gpu-out}
 mkdir -p "$OUT"
+LOGS=${LOGS:-${BUILD_DIR:-build-gpu}-logs}  # bulky logs stay here; $OUT gets the summary and results
 DEPS=${TC_DEPS_DIR:-$PWD/.deps}
 SCENES=${TC_SCENES_DIR:-$DEPS/scenes}
 [ -d "$SCENES" ] || SCENES=$PWD/../shared/scenes
 ARCH=${TC_CUDA_ARCHITECTURES:-native}
 BUILD=${BUILD_DIR:-build-gpu}
+mkdir -p "$LOGS"
 summary=$OUT/summary.txt
 : >"$summary"
 note() { echo "$*" | tee -a "$summary"; }
@@ -28,9 +30,9 @@ t0=$(date +%s)
 if ! { cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DTC_WITH_CUDA=ON \
         -DTC_CUDA_ARCHITECTURES="$ARCH" -DTC_DEPS_DIR="$DEPS" -DTC_SCENES_DIR="$SCENES" \
         -DPython_EXECUTABLE="$(command -v python3)" &&
-       cmake --build "$BUILD" -j "$(nproc)"; } >"$OUT/build.log" 2>&1; then
-  note "BUILD FAILED (see build.log)"
-  tail -40 "$OUT/build.log"
+       cmake --build "$BUILD" -j "$(nproc)"; } >"$LOGS/build.log" 2>&1; then
+  note "BUILD FAILED"
+  grep -E "error|Error" -A3 "$LOGS/build.log" | head -60 | tee -a "$summary"
   exit 1
 fi
 note "build: $(( $(date +%s) - t0 )) s"
@@ -49,12 +51,11 @@ run_ctest cuda
 cat "$OUT/bench.txt" | tee -a "$summary"
 
 "$BUILD/sample_host/tearcloth_scene16" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$OUT" \
-  >"$OUT/scene16.txt" 2>&1 || status=1
-cat "$OUT/scene16.txt" | tee -a "$summary"
-"$BUILD/sample_host/tearcloth_sample" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$OUT" \
-  >"$OUT/sample.txt" 2>&1 || status=1
-grep -E "device|frame|step|sanity" "$OUT/sample.txt" | tee -a "$summary"
-rm -f "$OUT/curtain.obj" "$OUT/curtain.png"
+  >"$LOGS/scene16.txt" 2>&1 || status=1
+cat "$LOGS/scene16.txt" | tee -a "$summary"
+"$BUILD/sample_host/tearcloth_sample" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$LOGS" \
+  >"$LOGS/sample.txt" 2>&1 || status=1
+grep -E "device|frame|step|sanity" "$LOGS/sample.txt" | tee -a "$summary"
 
 if command -v compute-sanitizer >/dev/null; then
   TC_TEST_BACKEND=cuda compute-sanitizer --tool memcheck --error-exitcode 9 \
