@@ -7,6 +7,7 @@
 //                   [--frames N] [--sweep-max FACES] [--cpu-sweep-max FACES]
 //                   [--scenes DIR] [--json FILE]
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -156,11 +157,19 @@ struct Bench {
         std::vector<double> steps, cuts, frames, launches;
         CutSamples cs;
         const int F = opt.frames;
+        std::vector<tc::vec3> pos;
         for (int f = 0; f < F; ++f) {
             const double s = timed_step(*c, launches);
-            std::vector<tc::vec3> pos(c->vertex_count());
+            // the drag follows the cloth: at the height of its middle, as the
+            // user would aim (one read-back, as a renderer does every frame)
+            pos.resize(c->vertex_count());
+            c->read_positions(pos.data());
+            std::vector<float> ys(pos.size());
+            for (size_t i = 0; i < pos.size(); ++i) ys[i] = pos[i].y;
+            std::nth_element(ys.begin(), ys.begin() + ys.size() / 2, ys.end());
+            const float y = ys[ys.size() / 2];
             const float x0 = 0.05f + 0.9f * f / F, x1 = 0.05f + 0.9f * (f + 1) / F;
-            const tc::vec3 p[2] = {{x0, 0.55f, 0.0f}, {x1, 0.55f, 0.0f}};
+            const tc::vec3 p[2] = {{x0, y, 0.0f}, {x1, y, 0.0f}};
             const double k = timed_cut(*c, tc::knife_from_blade(p, 2, tc::vec3{0, 0, 1.0f}), false, cs);
             steps.push_back(s);
             cuts.push_back(k);

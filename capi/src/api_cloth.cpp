@@ -46,7 +46,7 @@ extern "C" {
 
 TC_API tc_status tc_cloth_create_grid(tc_context* ctx, const tc_cloth_desc* desc, const tc_grid_desc* grid,
                                       tc_cloth** out_cloth) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CONTEXT(ctx, cobj);
         TC_REQUIRE_PTR(grid);
         TC_REQUIRE_PTR(out_cloth);
@@ -74,7 +74,7 @@ TC_API tc_status tc_cloth_create_grid(tc_context* ctx, const tc_cloth_desc* desc
 TC_API tc_status tc_cloth_create_mesh(tc_context* ctx, const tc_cloth_desc* desc, const float* positions_xyz,
                                       uint32_t vertex_count, const uint32_t* indices, uint32_t index_count,
                                       const float* uvs_or_null, tc_cloth** out_cloth) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CONTEXT(ctx, cobj);
         TC_REQUIRE_PTR(positions_xyz);
         TC_REQUIRE_PTR(indices);
@@ -98,7 +98,7 @@ TC_API void tc_cloth_destroy(tc_cloth* cloth) {
 }
 
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(desc);
         tc::SolverParams sp;
@@ -111,7 +111,7 @@ TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc) {
 }
 
 TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         if (!std::isfinite(dt)) return error(TC_ERROR_NON_FINITE, "tc_cloth_step: dt is not finite");
         if (!(dt >= 1e-6f && dt <= 1))
@@ -122,10 +122,10 @@ TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt) {
 }
 
 TC_API tc_status tc_cloth_pin(tc_cloth* cloth, uint32_t vertex, const float target_xyz[3]) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(target_xyz);
-        if (tc_status s = check_vertex(co, vertex, __func__)) return s;
+        if (tc_status s = check_vertex(co, vertex, current_function())) return s;
         if (!finite3(target_xyz)) return error(TC_ERROR_NON_FINITE, "tc_cloth_pin: target is not finite");
         co->impl->pin(vertex, vec3{target_xyz[0], target_xyz[1], target_xyz[2]});
         return TC_OK;
@@ -133,19 +133,19 @@ TC_API tc_status tc_cloth_pin(tc_cloth* cloth, uint32_t vertex, const float targ
 }
 
 TC_API tc_status tc_cloth_unpin(tc_cloth* cloth, uint32_t vertex) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
-        if (tc_status s = check_vertex(co, vertex, __func__)) return s;
+        if (tc_status s = check_vertex(co, vertex, current_function())) return s;
         co->impl->unpin(vertex);
         return TC_OK;
     });
 }
 
 TC_API tc_status tc_cloth_pull(tc_cloth* cloth, uint32_t vertex, const float force_xyz[3]) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(force_xyz);
-        if (tc_status s = check_vertex(co, vertex, __func__)) return s;
+        if (tc_status s = check_vertex(co, vertex, current_function())) return s;
         if (!finite3(force_xyz)) return error(TC_ERROR_NON_FINITE, "tc_cloth_pull: force is not finite");
         co->impl->pull(vertex, vec3{force_xyz[0], force_xyz[1], force_xyz[2]});
         return TC_OK;
@@ -153,7 +153,7 @@ TC_API tc_status tc_cloth_pull(tc_cloth* cloth, uint32_t vertex, const float for
 }
 
 TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr, uint32_t count) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         if (count > tc::kMaxSpheres)
             return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_set_spheres: at most 64 spheres");
@@ -174,7 +174,7 @@ TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr
 }
 
 TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count, uint32_t* out_index_count) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         if (!out_vertex_count && !out_index_count)
             return error(TC_ERROR_NULL_POINTER, "tc_cloth_counts: both outputs are NULL");
@@ -186,7 +186,7 @@ TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_cou
 
 #define TC_READ_VERTEX_BUFFER(fn, T, method)                                                            \
     TC_API tc_status fn(const tc_cloth* cloth, float* out, uint32_t capacity_vertices) {               \
-        return guarded([&]() -> tc_status {                                                             \
+        return guarded(__func__, [&]() -> tc_status {                                                             \
             TC_REQUIRE_CLOTH(cloth, co);                                                                    \
             TC_REQUIRE_PTR(out);                                                                        \
             if (tc_status s = check_capacity(capacity_vertices, co->impl->vertex_count(), #fn, "vertices")) \
@@ -203,10 +203,10 @@ TC_READ_VERTEX_BUFFER(tc_cloth_read_normals, vec3, read_normals)
 TC_READ_VERTEX_BUFFER(tc_cloth_read_uvs, vec2, read_uvs)
 
 TC_API tc_status tc_cloth_read_indices(const tc_cloth* cloth, uint32_t* out_indices, uint32_t capacity_indices) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_indices);
-        if (tc_status s = check_capacity(capacity_indices, 3 * co->impl->face_count(), __func__, "indices")) return s;
+        if (tc_status s = check_capacity(capacity_indices, 3 * co->impl->face_count(), current_function(), "indices")) return s;
         co->impl->read_indices(out_indices);
         return TC_OK;
     });

@@ -15,7 +15,7 @@ TC_API void tc_context_desc_default(tc_context_desc* d) {
 }
 
 TC_API tc_status tc_context_create(const tc_context_desc* desc_or_null, tc_context** out_ctx) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_PTR(out_ctx);
         tc_context_desc d;
         if (tc_status s = read_desc(desc_or_null, d, tc_context_desc_default, "tc_context_desc")) return s;
@@ -48,7 +48,7 @@ TC_API void tc_context_destroy(tc_context* ctx) {
 }
 
 TC_API tc_status tc_context_backend(const tc_context* ctx, tc_backend* out_backend) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CONTEXT(ctx, obj);
         TC_REQUIRE_PTR(out_backend);
         *out_backend = obj->backend->kind();
@@ -57,7 +57,7 @@ TC_API tc_status tc_context_backend(const tc_context* ctx, tc_backend* out_backe
 }
 
 TC_API tc_status tc_context_device_name(const tc_context* ctx, char* out_name, uint32_t capacity) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CONTEXT(ctx, obj);
         TC_REQUIRE_PTR(out_name);
         const std::string n = obj->backend->device_name();

@@ -42,24 +42,24 @@ extern "C" {
 
 TC_API tc_status tc_cloth_cut(tc_cloth* cloth, const float* points_xyz, uint32_t point_count, const float blade_xyz[3],
                               uint32_t* out_faces_cut_or_null) {
-    return guarded(
-        [&] { return blade_cut(cloth, points_xyz, point_count, blade_xyz, out_faces_cut_or_null, false, __func__); });
+    return guarded(__func__,
+        [&] { return blade_cut(cloth, points_xyz, point_count, blade_xyz, out_faces_cut_or_null, false, current_function()); });
 }
 
 TC_API tc_status tc_cloth_cut_rest(tc_cloth* cloth, const float* points_xyz, uint32_t point_count,
                                    const float blade_xyz[3], uint32_t* out_faces_cut_or_null) {
-    return guarded(
-        [&] { return blade_cut(cloth, points_xyz, point_count, blade_xyz, out_faces_cut_or_null, true, __func__); });
+    return guarded(__func__,
+        [&] { return blade_cut(cloth, points_xyz, point_count, blade_xyz, out_faces_cut_or_null, true, current_function()); });
 }
 
 TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16], const float* points_ndc,
                                      uint32_t point_count, uint32_t* out_faces_cut_or_null) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(view_proj);
         for (int i = 0; i < 16; ++i)
             if (!std::isfinite(view_proj[i])) return error(TC_ERROR_NON_FINITE, "tc_cloth_cut_screen: view_proj is not finite");
-        if (tc_status s = check_points(points_ndc, point_count, 2, __func__)) return s;
+        if (tc_status s = check_points(points_ndc, point_count, 2, current_function())) return s;
         std::vector<vec2> p(point_count);
         for (uint32_t i = 0; i < point_count; ++i) p[i] = vec2{points_ndc[2 * i], points_ndc[2 * i + 1]};
         tc::Knife k;
@@ -72,7 +72,7 @@ TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
 }
 
 TC_API tc_status tc_cloth_piece_count(const tc_cloth* cloth, uint32_t* out_pieces) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_pieces);
         *out_pieces = co->impl->pieces(nullptr);
@@ -81,7 +81,7 @@ TC_API tc_status tc_cloth_piece_count(const tc_cloth* cloth, uint32_t* out_piece
 }
 
 TC_API tc_status tc_cloth_read_piece_ids(const tc_cloth* cloth, uint32_t* out_ids, uint32_t capacity_vertices) {
-    return guarded([&]() -> tc_status {
+    return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_ids);
         const uint32_t n = co->impl->vertex_count();

@@ -44,8 +44,14 @@ inline tc_status error(tc_status s, const std::string& message) {
     return s;
 }
 
+// The C function being served on this thread, for messages (guarded() sets
+// it: __func__ inside the lambda would name the lambda).
+const char* current_function();
+void set_current_function(const char* name);
+
 template <class F>
-tc_status guarded(F&& f) noexcept {
+tc_status guarded(const char* function, F&& f) noexcept {
+    set_current_function(function);
     try {
         return f();
     } catch (const tc::Error& e) {
@@ -61,25 +67,25 @@ tc_status guarded(F&& f) noexcept {
 
 #define TC_REQUIRE_PTR(p)                                                                        \
     do {                                                                                         \
-        if (!(p)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(__func__) + ": " #p \
+        if (!(p)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(::tc::api::current_function()) + ": " #p \
                                                                      " is NULL");                \
     } while (0)
 
 // Checks a cloth handle and binds its object to `obj`.
 #define TC_REQUIRE_CLOTH(c, obj)                                                                             \
-    if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(__func__) + ": cloth is NULL");     \
+    if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(::tc::api::current_function()) + ": cloth is NULL");     \
     ::tc::api::ClothObj* obj = ::tc::api::find_cloth(c);                                                     \
     if (!obj)                                                                                                \
     return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                         \
-                            std::string(__func__) + ": the cloth handle is not live (destroyed or never made)")
+                            std::string(::tc::api::current_function()) + ": the cloth handle is not live (destroyed or never made)")
 
 // Checks a context handle and binds its object to `obj`.
 #define TC_REQUIRE_CONTEXT(c, obj)                                                                           \
-    if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(__func__) + ": ctx is NULL");       \
+    if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(::tc::api::current_function()) + ": ctx is NULL");       \
     ::tc::api::ContextObj* obj = ::tc::api::find_context(c);                                                 \
     if (!obj)                                                                                                \
     return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                         \
-                            std::string(__func__) + ": the context handle is not live (destroyed or never made)")
+                            std::string(::tc::api::current_function()) + ": the context handle is not live (destroyed or never made)")
 
 // Copies a versioned desc: the host's struct_size bytes over the defaults.
 template <class T>

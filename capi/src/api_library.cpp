@@ -9,6 +9,7 @@ namespace tc::api {
 
 namespace {
 thread_local std::string g_last_error;
+thread_local const char* g_current_function = "";
 
 // Slot tables of live objects. A handle value is kind | generation | slot + 1:
 // the top bit tells contexts (1) from cloths (0), then 31 bits of generation
@@ -81,6 +82,8 @@ HandleTable<ClothObj, 0>& cloths() {
 }  // namespace
 
 void set_error(const std::string& m) { g_last_error = m; }
+const char* current_function() { return g_current_function; }
+void set_current_function(const char* name) { g_current_function = name; }
 
 tc_context* add_context(std::unique_ptr<ContextObj> o) { return reinterpret_cast<tc_context*>(contexts().add(std::move(o))); }
 ContextObj* find_context(const tc_context* h) { return contexts().find(h); }

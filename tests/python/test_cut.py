@@ -1,0 +1,127 @@
+"""The cut API: argument checks, knives that miss, and (pending) real cuts."""
+import math
+
+import numpy as np
+import pytest
+
+import tearcloth as tc
+import tcutil
+
+ACROSS = np.array([[0.3, -0.1, 0.0], [0.3, 1.1, 0.0]])  # a straight line at x = 0.3 across the unit square
+BLADE = np.array([0.0, 0.0, 0.1])
+
+
+def _state(cloth):
+    return (cloth.counts, cloth.positions, cloth.rest_positions, cloth.velocities, cloth.uvs, cloth.indices,
+            cloth.piece_count(), cloth.piece_ids())
+
+
+def _assert_same_state(a, b):
+    assert a[0] == b[0] and a[6] == b[6]
+    for x, y in zip(a[1:6] + a[7:], b[1:6] + b[7:]):
+        np.testing.assert_array_equal(x, y)
+
+
+def test_cut_validates_its_arguments(ctx):
+    cloth = ctx.create_grid(res_u=8, res_v=8)
+    before = _state(cloth)
+    for fn in (cloth.cut, cloth.cut_rest):
+        for points, blade, status in [
+            (ACROSS, (0.0, 0.0, 0.0), "TC_ERROR_INVALID_ARGUMENT"),        # zero-length blade
+            (ACROSS, (0.0, math.nan, 0.1), "TC_ERROR_NON_FINITE"),
+            (ACROSS[:1], BLADE, "TC_ERROR_INVALID_ARGUMENT"),               # one point is no polyline
+            (np.array([[0.3, -0.1, 0.0], [0.3, math.inf, 0.0]]), BLADE, "TC_ERROR_NON_FINITE"),
+        ]:
+            with pytest.raises(tc.Error) as ei:
+                fn(points, blade)
+            assert ei.value.status_name == status, (fn.__name__, points.tolist(), blade)
+        with pytest.raises(ValueError):
+            fn(ACROSS[:, :2], BLADE)  # (N, 2) points
+        with pytest.raises(ValueError):
+            fn(ACROSS, (0.0, 0.1))  # a blade of two numbers
+    with pytest.raises(tc.Error) as ei:
+        cloth.cut_screen(np.zeros((4, 4)), [[0, -1], [0, 1]])
+    assert ei.value.status_name == "TC_ERROR_INVALID_ARGUMENT"  # singular view_proj
+    with pytest.raises(tc.Error) as ei:
+        cloth.cut_screen(np.eye(4), [[0, -1], [0, math.nan]])
+    assert ei.value.status_name == "TC_ERROR_NON_FINITE"
+    with pytest.raises(tc.Error) as ei:
+        cloth.cut_screen(np.full((4, 4), math.nan), [[0, -1], [0, 1]])
+    assert ei.value.status_name == "TC_ERROR_NON_FINITE"
+    with pytest.raises(tc.Error) as ei:
+        cloth.cut_screen(np.eye(4), [[0, -1]])
+    assert ei.value.status_name == "TC_ERROR_INVALID_ARGUMENT"
+    with pytest.raises(ValueError):
+        cloth.cut_screen(np.eye(3), [[0, -1], [0, 1]])
+    _assert_same_state(_state(cloth), before)  # failing calls change nothing
+
+
+def test_knife_that_misses_changes_nothing(ctx):
+    cloth = ctx.create_grid(res_u=8, res_v=8)
+    for _ in range(3):
+        cloth.step(1 / 60)
+    before = _state(cloth)
+    beside = np.array([[2.0, -0.1, 0.0], [2.0, 1.1, 0.0], [3.0, 1.1, 0.0]])  # x = 2..3, the cloth is at 0..1
+    assert cloth.cut(beside, BLADE) == 0
+    assert cloth.cut_rest(beside, BLADE) == 0
+    above = ACROSS + [0.0, 0.0, 0.5]  # over the cloth, blade too short to reach it
+    assert cloth.cut_rest(above, BLADE) == 0
+    # an orthographic camera looking at the cloth, the drag off to the side of it
+    assert cloth.cut_screen(_ortho_camera(), [[1.5, -1.0], [1.5, 1.0]]) == 0  # world x = 1.25
+    _assert_same_state(_state(cloth), before)
+
+
+def _ortho_camera():
+    """View-projection of an orthographic camera looking down -z at the unit
+    square: world x in [0, 1] -> ndc [-1, 1], y likewise, z = 1 (near) .. -1
+    (far) -> ndc z -1 .. 1; as a numpy matrix in the math convention
+    (clip = M @ [x, y, z, 1]). Its translation column makes it unlike its
+    transpose."""
+    return np.array([[2.0, 0.0, 0.0, -1.0],
+                     [0.0, 2.0, 0.0, -1.0],
+                     [0.0, 0.0, -1.0, 0.0],
+                     [0.0, 0.0, 0.0, 1.0]])
+
+
+def test_cut_screen_takes_row_major_numpy_or_16_column_major_numbers(ctx):
+    m = _ortho_camera()
+    # the camera maps the cloth's corners where the docstring says
+    corners = np.array([[0, 0, 0, 1], [1, 1, 0, 1]], float)
+    np.testing.assert_allclose((m @ corners.T).T[:, :2], [[-1, -1], [1, 1]])
+    cloth = ctx.create_grid(res_u=4, res_v=4)
+    before = _state(cloth)
+    off_screen = [[5.0, -1.0], [5.0, 1.0]]  # far to the right of the cloth: misses
+    assert cloth.cut_screen(m, off_screen) == 0
+    assert cloth.cut_screen(m.T.ravel(), off_screen) == 0  # the same matrix as column-major numbers
+    assert cloth.cut_screen(list(m.T.ravel()), off_screen) == 0
+    _assert_same_state(_state(cloth), before)
+
+
+def _rest_piece_areas(cloth):
+    return np.sort(tcutil.piece_areas(cloth))
+
+
+def test_cut_splits_square_into_two_pieces(ctx):
+    cloth = ctx.create_grid(width=1.0, height=1.0, res_u=16, res_v=16)
+    v_before = cloth.vertex_count
+    rest_before = cloth.rest_positions
+    faces = cloth.cut_rest(ACROSS, BLADE)
+    assert faces > 0
+    assert cloth.piece_count() == 2
+    np.testing.assert_allclose(_rest_piece_areas(cloth), [0.3, 0.7], atol=1e-4)
+    # old vertices keep their meaning; new ones are appended
+    assert cloth.vertex_count > v_before
+    np.testing.assert_array_equal(cloth.rest_positions[:v_before], rest_before)
+    # every piece lies on its side of x = 0.3
+    ids, x = cloth.piece_ids(), cloth.rest_positions
+    left = ids[np.argmin(x[:, 0])]
+    assert np.all(x[ids == left, 0] <= 0.3 + 1e-5) and np.all(x[ids != left, 0] >= 0.3 - 1e-5)
+
+
+def test_cut_screen_row_major_matrix_cuts_where_the_camera_looks(ctx):
+    # ndc x = -0.4 is world x = 0.3 through _ortho_camera(); a wrongly
+    # transposed matrix would put the knife elsewhere (or nowhere)
+    cloth = ctx.create_grid(width=1.0, height=1.0, res_u=16, res_v=16)
+    assert cloth.cut_screen(_ortho_camera(), [[-0.4, -1.2], [-0.4, 1.2]]) > 0
+    assert cloth.piece_count() == 2
+    np.testing.assert_allclose(_rest_piece_areas(cloth), [0.3, 0.7], atol=1e-4)
