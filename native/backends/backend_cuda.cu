@@ -9,15 +9,24 @@
 namespace tc {
 
 namespace {
+// Owns the stream; declared first in CudaBackend so that it outlives the
+// executor (whose memory cache synchronizes the stream when released).
+struct OwnedStream {
+    cudaStream_t s;
+    ~OwnedStream() { cudaStreamDestroy(s); }
+};
+
 class CudaBackend final : public Backend {
 public:
-    CudaBackend(int device, cudaStream_t stream) : stream_(stream), ex_(device, stream) {
+    CudaBackend(int device, cudaStream_t stream) : stream_{stream}, ex_(device, stream) {
         cudaDeviceProp prop{};
         if (cudaGetDeviceProperties(&prop, device) == cudaSuccess) name_ = prop.name;
     }
     ~CudaBackend() override {
-        ex_.sync();
-        cudaStreamDestroy(stream_);
+        try {
+            ex_.sync();
+        } catch (...) {
+        }
     }
     BackendStats stats() const override {
         return BackendStats{ex_.launches(), ex_.memory().bytes_in_use(), ex_.memory().peak_bytes()};
@@ -45,7 +54,7 @@ public:
     }
 
 private:
-    cudaStream_t stream_;
+    OwnedStream stream_;
     CudaExec ex_;
     std::string name_ = "CUDA device";
 };

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <chrono>
+#include <cmath>
 #include <string>
 
 #include "core/cloth.h"
@@ -18,15 +19,38 @@
 
 namespace tc {
 
+// Where the cloth's local frame sits in the world. Float positions far from
+// the origin cannot hold a substep's motion (at 1000 m a float step is 6e-5 m,
+// more than gravity moves a cloth in 1/600 s), so a cloth made far away is
+// simulated relative to an anchor at its centre (per axis; 0 within 32 m of
+// the origin, where floats are fine). Subtracting a float anchor from a
+// coordinate within a factor of two of it is exact (Sterbenz), so positions
+// near the cloth, pins and read-backs round-trip bit for bit.
+inline vec3 choose_anchor(const std::vector<vec3>& p) {
+    if (p.empty()) return vec3{0, 0, 0};
+    vec3 lo = p[0], hi = p[0];
+    for (const vec3& q : p) {
+        lo = vec3{fminf(lo.x, q.x), fminf(lo.y, q.y), fminf(lo.z, q.z)};
+        hi = vec3{fmaxf(hi.x, q.x), fmaxf(hi.y, q.y), fmaxf(hi.z, q.z)};
+    }
+    auto axis = [](float a, float b) {
+        const double c = 0.5 * (double(a) + double(b));
+        return std::fabs(c) < 32.0 ? 0.0f : float(c);
+    };
+    return vec3{axis(lo.x, hi.x), axis(lo.y, hi.y), axis(lo.z, hi.z)};
+}
+
 template <class Ex>
-ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp) {
+ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp, vec3 anchor) {
     Memory& mem = ex.memory();
     ClothState st;
     const uint32_t V = static_cast<uint32_t>(m.positions.size());
     st.vertex_count = V;
     st.face_count = static_cast<uint32_t>(m.faces.size() / 3);
-    st.x = make_array(mem, m.positions);
-    st.rest = make_array(mem, m.positions);
+    std::vector<vec3> local(m.positions);
+    for (vec3& q : local) q = q - anchor;
+    st.x = make_array(mem, local);
+    st.rest = make_array(mem, local);
     st.v = Array<vec3>(mem, V);
     st.v.set_zero();
     st.uv = Array<vec2>(mem, V);
@@ -55,7 +79,7 @@ template <class Ex>
 class ClothOn final : public Cloth {
 public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
-        : ex_(ex), sp_(sp), cp_(cp), st_(upload_state(ex, m, sp)) {}
+        : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)) {}
 
     uint32_t vertex_count() const override { return st_.vertex_count; }
     uint32_t face_count() const override { return st_.face_count; }
@@ -76,10 +100,12 @@ public:
         const uint32_t n = sp_.substeps ? sp_.substeps : 1;
         const float h = dt / float(n);
         Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
+        SolverParams local = sp_;
+        local.ground_height -= anchor_.y;
         ex_.stamp(8);
         pd_begin(ex_, st_, scratch_);
         ex_.run_graph(graph_, graph_key(h), [&] {
-            for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, sp_, h, col);
+            for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col);
         });
         pd_check(ex_, st_, scratch_);
         ex_.stamp(9);
@@ -87,7 +113,8 @@ public:
     }
     double last_step_seconds() const override { return step_seconds_; }
 
-    void pin(uint32_t i, vec3 target) override {
+    void pin(uint32_t i, vec3 world_target) override {
+        const vec3 target = world_target - anchor_;
         write_one(st_.pin_target, i, target);
         write_one(st_.pinned, i, 1u);
         write_one(st_.x, i, target);
@@ -95,7 +122,9 @@ public:
     }
     void unpin(uint32_t i) override { write_one(st_.pinned, i, 0u); }
     void pull(uint32_t i, vec3 f) override { write_one(st_.force, i, f); }
-    void set_spheres(const std::vector<Sphere>& s) override {
+    void set_spheres(const std::vector<Sphere>& world) override {
+        std::vector<Sphere> s(world);
+        for (Sphere& q : s) q.c = q.c - anchor_;
         Array<Sphere> a(ex_.memory(), s.size());
         a.upload(s);
         spheres_ = std::move(a);
@@ -103,8 +132,8 @@ public:
         ++version_;
     }
 
-    void read_positions(vec3* out) const override { st_.x.download(out, st_.vertex_count); }
-    void read_rest_positions(vec3* out) const override { st_.rest.download(out, st_.vertex_count); }
+    void read_positions(vec3* out) const override { to_world(st_.x, out); }
+    void read_rest_positions(vec3* out) const override { to_world(st_.rest, out); }
     void read_velocities(vec3* out) const override { st_.v.download(out, st_.vertex_count); }
     void read_normals(vec3* out) override {
         Array<vec3> n(ex_.memory(), st_.vertex_count);
@@ -114,7 +143,10 @@ public:
     void read_uvs(vec2* out) const override { st_.uv.download(out, st_.vertex_count); }
     void read_indices(uint32_t* out) const override { st_.faces.download(out, 3 * size_t(st_.face_count)); }
 
-    uint32_t cut(const Knife& knife, bool rest_space) override {
+    uint32_t cut(const Knife& world_knife, bool rest_space) override {
+        Knife knife = world_knife;
+        for (vec3& q : knife.a) q = q - anchor_;
+        for (vec3& q : knife.b) q = q - anchor_;
         CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_);
         if (r.faces_cut == 0) return 0;
         st_ = std::move(r.state);  // the commit: the old state is released only now
@@ -133,12 +165,15 @@ public:
     ClothSnapshot snapshot() const override {
         ClothSnapshot s;
         s.x = st_.x.to_vector();
+        for (vec3& q : s.x) q = q + anchor_;
         s.v = st_.v.to_vector();
         s.rest = st_.rest.to_vector();
+        for (vec3& q : s.rest) q = q + anchor_;
         s.uv = st_.uv.to_vector();
         s.faces = st_.faces.to_vector();
         s.pinned = st_.pinned.to_vector();
         s.pin_target = st_.pin_target.to_vector();
+        for (vec3& q : s.pin_target) q = q + anchor_;
         s.force = st_.force.to_vector();
         s.edges = st_.topo.edges.to_vector();
         s.edge_faces = st_.topo.edge_faces.to_vector();
@@ -148,6 +183,12 @@ public:
     }
 
 private:
+    void to_world(const Array<vec3>& a, vec3* out) const {
+        a.download(out, st_.vertex_count);
+        if (anchor_.x != 0.0f || anchor_.y != 0.0f || anchor_.z != 0.0f)
+            for (uint32_t i = 0; i < st_.vertex_count; ++i) out[i] = out[i] + anchor_;
+    }
+
     // What a recorded step depends on: the buffers (version_ counts every
     // replacement: cuts, parameter changes, colliders), dt and the parameters.
     uint64_t graph_key(float h) const {
@@ -168,6 +209,7 @@ private:
     Ex& ex_;
     SolverParams sp_;
     CutParams cp_;
+    vec3 anchor_;  // the local frame's origin in the world (see choose_anchor)
     ClothState st_;
     StepScratch scratch_;
     Array<Sphere> spheres_;

@@ -8,7 +8,9 @@
 #include <cub/device/device_reduce.cuh>
 #include <cub/device/device_scan.cuh>
 #include <string>
+#include <map>
 #include <unordered_map>
+#include <vector>
 
 #include "core/error.h"
 #include "core/memory.h"
@@ -23,28 +25,55 @@ inline void cuda_check(cudaError_t e, const char* what) {
 }
 #define TC_CUDA(call) ::tc::cuda_check((call), #call)
 
+// Device memory with a cache of freed blocks: a cut allocates and frees dozens
+// of arrays, and cudaMalloc / cudaFree (which synchronizes the device) would
+// cost more than the cut itself. Sizes are rounded up to a quarter octave
+// (at most 19 % slack), freed blocks wait in per-size lists and are reused in
+// stream order, which is safe because all work of a backend runs on its one
+// stream. When the device runs out, the cache is released and the allocation
+// tried once more before TC_ERROR_OUT_OF_MEMORY.
 class DeviceMemory final : public Memory {
 public:
     explicit DeviceMemory(cudaStream_t s) : stream_(s) {}
+    ~DeviceMemory() override { release_cache(); }
+
     void* allocate(size_t bytes) override {
+        const size_t size = bin_size(bytes);
         void* p = nullptr;
-        const cudaError_t e = cudaMalloc(&p, bytes ? bytes : 1);
-        if (e != cudaSuccess) {
-            cudaGetLastError();
-            fail(e == cudaErrorMemoryAllocation ? TC_ERROR_OUT_OF_MEMORY : TC_ERROR_DEVICE,
-                 "device allocation of " + std::to_string(bytes) + " bytes failed: " + cudaGetErrorString(e));
+        auto it = cache_.find(size);
+        if (it != cache_.end() && !it->second.empty()) {
+            p = it->second.back();
+            it->second.pop_back();
+            cached_bytes_ -= size;
+        } else {
+            cudaError_t e = cudaMalloc(&p, size);
+            if (e == cudaErrorMemoryAllocation) {
+                cudaGetLastError();
+                release_cache();
+                e = cudaMalloc(&p, size);
+            }
+            if (e != cudaSuccess) {
+                cudaGetLastError();
+                fail(e == cudaErrorMemoryAllocation ? TC_ERROR_OUT_OF_MEMORY : TC_ERROR_DEVICE,
+                     "device allocation of " + std::to_string(bytes) + " bytes failed: " + cudaGetErrorString(e));
+            }
         }
-        sizes_[p] = bytes;
-        count_alloc(bytes);
+        sizes_[p] = size;
+        count_alloc(size);
         return p;
     }
     void deallocate(void* p) noexcept override {
         auto it = sizes_.find(p);
-        if (it != sizes_.end()) {
-            count_free(it->second);
-            sizes_.erase(it);
+        if (it == sizes_.end()) return;
+        const size_t size = it->second;
+        count_free(size);
+        sizes_.erase(it);
+        try {
+            cache_[size].push_back(p);
+            cached_bytes_ += size;
+        } catch (...) {
+            cudaFree(p);
         }
-        cudaFree(p);
     }
     void to_space(void* dst, const void* src, size_t bytes) override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_));
@@ -59,10 +88,28 @@ public:
     }
     void zero(void* dst, size_t bytes) override { TC_CUDA(cudaMemsetAsync(dst, 0, bytes, stream_)); }
     bool is_host() const override { return false; }
+    size_t cached_bytes() const { return cached_bytes_; }
 
 private:
+    static size_t bin_size(size_t bytes) {
+        size_t b = bytes < 256 ? 256 : bytes;
+        size_t octave = 256;
+        while (octave * 2 <= b) octave *= 2;
+        const size_t quarter = octave / 4;
+        return (b + quarter - 1) / quarter * quarter;
+    }
+    void release_cache() noexcept {
+        cudaStreamSynchronize(stream_);
+        for (auto& kv : cache_)
+            for (void* p : kv.second) cudaFree(p);
+        cache_.clear();
+        cached_bytes_ = 0;
+    }
+
     cudaStream_t stream_;
     std::unordered_map<void*, size_t> sizes_;
+    std::map<size_t, std::vector<void*>> cache_;
+    size_t cached_bytes_ = 0;
 };
 
 template <class F>
@@ -83,8 +130,8 @@ public:
         TC_CUDA(cudaMallocHost(&pinned_, 64));
     }
     ~CudaExec() {
-        if (scratch_) cudaFree(scratch_);
-        if (scalars_) cudaFree(scalars_);
+        mem_.deallocate(scratch_);
+        mem_.deallocate(scalars_);
         if (pinned_) cudaFreeHost(pinned_);
         for (cudaEvent_t e : events_)
             if (e) cudaEventDestroy(e);
@@ -202,7 +249,7 @@ public:
 private:
     void* scratch(size_t bytes) {
         if (bytes > scratch_bytes_) {
-            if (scratch_) TC_CUDA(cudaFree(scratch_));
+            mem_.deallocate(scratch_);
             scratch_ = nullptr;
             scratch_bytes_ = 0;
             const size_t want = bytes + bytes / 2;

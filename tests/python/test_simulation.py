@@ -108,9 +108,6 @@ def test_free_fall_is_exact(ctx, substeps):
     np.testing.assert_allclose(v[:, [0, 2]], 0.0, atol=1e-5)
 
 
-@pytest.mark.xfail(strict=False, reason="library bug: the solver iterates on absolute float32 positions and "
-                                        "takes v = (x - x0) / h, so motion below an ulp per substep is lost; at "
-                                        "y = 1000 m (ulp 6e-5 m > g h^2 = 2.7e-5 m) a cloth never falls")
 def test_free_fall_far_from_the_origin(ctx):
     # Physics must not depend on where the cloth is: a game level is often
     # hundreds of metres across.
@@ -137,8 +134,6 @@ def test_damping_is_the_fraction_of_velocity_lost_per_second(ctx):
 def test_uniform_push_moves_the_cloth_rigidly(ctx):
     """A force m_i a on every vertex, with m_i = density * area / 3 per corner,
     accelerates the cloth rigidly: the library's masses are the lumped ones."""
-    # (Centred on the origin, and a push of ~0.1 m/s: small against the
-    # float32 resolution of the positions; see test_free_fall_far_from_the_origin.)
     cloth = ctx.create_grid(res_u=8, res_v=8, origin=(-0.5, -0.5, 0.0), density=0.3, damping=0.0,
                             gravity=(0.0, 0.0, 0.0))
     masses = _grid_masses(cloth)
