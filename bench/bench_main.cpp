@@ -45,13 +45,15 @@ double step_iteration_bytes(double V, double F, double E) {
 json summary_json(const Summary& s) { return json{{"median_ms", s.median * 1e3}, {"p10_ms", s.p10 * 1e3}, {"p90_ms", s.p90 * 1e3}, {"n", s.n}}; }
 
 struct CutSamples {
-    std::vector<double> total, crossings, cutinfo, refine, mapping, rebuild;
+    std::vector<double> total, crossings, cutinfo, scans, nodes, faces, mapping, rebuild;
     std::vector<double> launches;
     void add(const tc::CutTimings& t, double launches_delta) {
         total.push_back(t.total);
         crossings.push_back(t.crossings);
         cutinfo.push_back(t.cutinfo);
-        refine.push_back(t.new_faces);
+        scans.push_back(t.counts_scans);
+        nodes.push_back(t.new_nodes);
+        faces.push_back(t.new_faces);
         mapping.push_back(t.mapping);
         rebuild.push_back(t.rebuild);
         launches.push_back(launches_delta);
@@ -60,7 +62,9 @@ struct CutSamples {
         return json{{"total", summary_json(tcb::summarize(total))},
                     {"crossings", summary_json(tcb::summarize(crossings))},
                     {"cutinfo", summary_json(tcb::summarize(cutinfo))},
-                    {"counts_scans_new_nodes_new_faces", summary_json(tcb::summarize(refine))},
+                    {"counts_scans", summary_json(tcb::summarize(scans))},
+                    {"new_nodes", summary_json(tcb::summarize(nodes))},
+                    {"new_faces", summary_json(tcb::summarize(faces))},
                     {"mapping", summary_json(tcb::summarize(mapping))},
                     {"topology_constraint_rebuild", summary_json(tcb::summarize(rebuild))},
                     {"launches", tcb::summarize(launches).median}};

@@ -130,9 +130,9 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
 
     tm.crossings = ex.seconds(0, 1);
     tm.cutinfo = ex.seconds(1, 2);
-    tm.counts_scans = 0;
-    tm.new_faces = ex.seconds(2, 3);  // counts, scans, new nodes and new faces
-    tm.new_nodes = 0;
+    tm.counts_scans = ex.seconds(2, 10);
+    tm.new_nodes = ex.seconds(10, 11);
+    tm.new_faces = ex.seconds(11, 3);
     tm.mapping = ex.seconds(3, 5);  // refined topology and wedges
     tm.rebuild = ex.seconds(5, 7);
     tm.total = ex.seconds(0, 7);

@@ -56,6 +56,7 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
     const uint32_t n_ecp = ex.exclusive_scan(ecp_i, ecp_i, E + 1);
     const uint32_t n_fcp = ex.exclusive_scan(fcp_i, fcp_i, F + 1);
     const uint32_t n_sub = ex.exclusive_scan(sub_i, sub_i, F + 1);
+    ex.stamp(10);  // counts and scans done (phase timing, see cut_mesh)
 
     RefinedMesh r;
     const uint32_t R = V + n_ecp + n_fcp;
@@ -123,6 +124,8 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
         rtg[i] = vec3{0.0f, 0.0f, 0.0f};
         rf[i] = vec3{0.0f, 0.0f, 0.0f};
     });
+
+    ex.stamp(11);  // new nodes done
 
     // new faces: each face writes its pattern at its scanned offset
     uint32_t* sf = r.faces.data();

@@ -52,7 +52,6 @@ TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, ve
     const float hd = 0.5f * (a - c);
     const float disc = sqrtf(hd * hd + b * b);
     const float l1 = half_tr + disc;
-    const float l2 = fmaxf(half_tr - disc, 0.0f);
     // eigenvector of the larger eigenvalue
     float vx, vy;
     if (disc > 1e-20f) {
@@ -70,20 +69,26 @@ TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, ve
         vx = 1.0f;
         vy = 0.0f;
     }
-    const float s1 = sqrtf(l1), s2 = sqrtf(l2);
-    // u1 = F v1 / s1; u2 = F v2 / s2 with v2 = (-vy, vx)
+    // s2 from |c0 x c1| = s1 s2 rather than sqrt(l2): half_tr - disc cancels
+    // when the triangle is nearly collapsed, and the noise would pass for a
+    // singular value
+    const float s1 = sqrtf(l1);
+    const float s2 = s1 > 1e-12f ? length(cross(c0, c1)) / s1 : 0.0f;
+    // u1 = F v1 / s1; u2 = F v2 / |F v2| with v2 = (-vy, vx)
     const vec3 f1 = c0 * vx + c1 * vy;
     const vec3 f2 = c0 * (-vy) + c1 * vx;
     vec3 u1, u2;
     if (s1 > 1e-12f) {
-        u1 = f1 * (1.0f / s1);
+        u1 = f1 * (1.0f / length(f1));
     } else {
         u1 = vec3{1.0f, 0.0f, 0.0f};
     }
-    if (s2 > 1e-6f * (s1 + 1e-30f) && s2 > 1e-12f) {
-        u2 = f2 * (1.0f / s2);
+    const float lf2 = length(f2);
+    if (s2 > 1e-5f * s1 && lf2 > 1e-12f) {
+        u2 = f2 - u1 * dot(f2, u1);  // orthogonal to u1 to rounding
+        u2 = u2 * (1.0f / length(u2));
     } else {
-        // collapsed triangle: any unit vector orthogonal to u1
+        // (nearly) collapsed triangle: any unit vector orthogonal to u1
         const vec3 axis = (fabsf(u1.x) < 0.577f) ? vec3{1.0f, 0.0f, 0.0f}
                           : (fabsf(u1.y) < 0.577f) ? vec3{0.0f, 1.0f, 0.0f}
                                                    : vec3{0.0f, 0.0f, 1.0f};
