@@ -58,10 +58,15 @@ cat "$LOGS/scene16.txt" | tee -a "$summary"
 grep -E "device|frame|step|sanity" "$LOGS/sample.txt" | tee -a "$summary"
 
 if command -v compute-sanitizer >/dev/null; then
+  # memcheck is slow: a handful of cuts and steps on the GPU
   TC_TEST_BACKEND=cuda compute-sanitizer --tool memcheck --error-exitcode 9 \
-    "$BUILD/tests/remesh/remesh_tests" --gtest_filter='FacePatterns*:CutBasic*:CutSimulation.Cut*' \
+    "$BUILD/tests/remesh/remesh_tests" --gtest_filter='FacePatterns*:CutBasic*:CutProperties.ClosedLoop*:CutSimulation.CutThroughAPinned*' \
     >"$OUT/sanitizer.log" 2>&1
-  note "compute-sanitizer memcheck (cuts and steps on the GPU): exit $? ($(grep -E 'ERROR SUMMARY' "$OUT/sanitizer.log" | tail -1))"
+  r1=$?
+  TC_TEST_BACKEND=cuda compute-sanitizer --tool memcheck --error-exitcode 9 \
+    "$BUILD/tests/native/native_tests" --gtest_filter='SolverPhysics.DivergenceIsRolledBack:ConnectedPieces*' \
+    >>"$OUT/sanitizer.log" 2>&1
+  note "compute-sanitizer memcheck (cuts, steps, pieces on the GPU): exit $r1 and $? ($(grep -cE 'ERROR SUMMARY: 0 errors' "$OUT/sanitizer.log") clean summaries)"
 fi
 run_ctest cpu
 note "== done, status $status"
