@@ -92,7 +92,11 @@ set_target_properties(tearcloth PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LINKER_LANGUAGE CXX)
 if(UNIX AND NOT APPLE)
-  target_link_options(tearcloth PRIVATE -Wl,--no-undefined)
+  # Only tc_* leaves the library, also from the template code that the CUDA
+  # host compiler instantiates with default visibility.
+  target_link_options(tearcloth PRIVATE -Wl,--no-undefined
+    -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/capi/src/exports.map)
+  set_property(TARGET tearcloth APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/capi/src/exports.map)
 endif()
 
 add_library(tearcloth_static STATIC $<TARGET_OBJECTS:tearcloth_objects>)
