@@ -123,6 +123,11 @@ typedef struct tc_cloth_desc {
                                  passes through the node; [0, 0.45]; default 0.1 */
     float cut_face_margin;    /* smallest barycentric coordinate of a CutPoint inside a
                                  face; [0, 0.3]; default 0.1 */
+    float tear_strain;        /* a face whose largest principal stretch (current / rest
+                                 length) passes this tears through, perpendicular to the
+                                 stretch, during tc_cloth_step; 0 = never tears (default);
+                                 else > 1 */
+    uint32_t tear_per_step;   /* at most this many tears a step, [1, 64]; default 1 */
 } tc_cloth_desc;
 
 /* A rectangular cloth: res_u x res_v quads, each split in two triangles with
@@ -180,7 +185,9 @@ TC_API void tc_cloth_destroy(tc_cloth* cloth);
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc);
 
 /* Advances by dt seconds (1e-6 <= dt <= 1), in desc.substeps substeps. On
- * TC_ERROR_DIVERGED the cloth is restored to its state before the call. */
+ * TC_ERROR_DIVERGED the cloth is restored to its state before the call. With
+ * desc.tear_strain set, the step may tear the cloth (new vertices and faces,
+ * as a cut makes): read the counts again after it. */
 TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
 
 /* Pins hold a vertex at a world position (a hard constraint); pinning a

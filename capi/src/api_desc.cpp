@@ -35,6 +35,8 @@ TC_API void tc_cloth_desc_default(tc_cloth_desc* d) {
     d->max_speed = sp.max_speed;
     d->cut_snap = cp.snap;
     d->cut_face_margin = cp.face_margin;
+    d->tear_strain = sp.tear_strain;
+    d->tear_per_step = sp.tear_per_step;
 }
 
 TC_API void tc_grid_desc_default(tc_grid_desc* g) {
@@ -66,7 +68,7 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
                         d.strain_max,       d.damping,           d.gravity[0],     d.gravity[1],
                         d.gravity[2],       d.chebyshev_rho,     d.relaxation,     d.ground_height,
                         d.friction,         d.collision_margin,  d.max_speed,      d.cut_snap,
-                        d.cut_face_margin};
+                        d.cut_face_margin,  d.tear_strain};
     for (float f : fs)
         if (!std::isfinite(f)) return error(TC_ERROR_NON_FINITE, "tc_cloth_desc holds a NaN or infinite number");
     if (!(d.density > 0)) return bad("density", "must be > 0");
@@ -85,6 +87,8 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     if (!(d.max_speed > 0)) return bad("max_speed", "must be > 0");
     if (!(d.cut_snap >= 0 && d.cut_snap <= 0.45f)) return bad("cut_snap", "must lie in [0, 0.45]");
     if (!(d.cut_face_margin >= 0 && d.cut_face_margin <= 0.3f)) return bad("cut_face_margin", "must lie in [0, 0.3]");
+    if (!(d.tear_strain == 0 || d.tear_strain > 1)) return bad("tear_strain", "must be 0 (no tearing) or > 1");
+    if (d.tear_per_step < 1 || d.tear_per_step > 64) return bad("tear_per_step", "must lie in [1, 64]");
     sp.density = d.density;
     sp.stretch_stiffness = d.stretch_stiffness;
     sp.bend_stiffness = d.bend_stiffness;
@@ -102,6 +106,8 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     sp.friction = d.friction;
     sp.collision_margin = d.collision_margin;
     sp.max_speed = d.max_speed;
+    sp.tear_strain = d.tear_strain;
+    sp.tear_per_step = d.tear_per_step;
     cp.snap = d.cut_snap;
     cp.face_margin = d.cut_face_margin;
     return TC_OK;

@@ -14,6 +14,7 @@
 #include "solver/build_constraints.h"
 #include "solver/pd_step.h"
 #include "solver/vertex_normals.h"
+#include "tear/find_tear.h"
 #include "topology/build_topology.h"
 #include "topology/connected_pieces.h"
 
@@ -110,7 +111,22 @@ public:
         pd_check(ex_, st_, scratch_);
         ex_.stamp(9);
         step_seconds_ = ex_.seconds(8, 9);
+        if (sp_.tear_strain > 0.0f) tear();
     }
+
+    // Tears where the stretch passes the threshold, one cut a tear (in the
+    // rest shape, the local frame: no anchor shift).
+    void tear() {
+        Knife knife;
+        for (uint32_t i = 0; i < sp_.tear_per_step && find_tear(ex_, st_, sp_.tear_strain, knife); ++i) {
+            CutResult r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_);
+            if (r.faces_cut == 0) break;
+            st_ = std::move(r.state);
+            ++version_;
+            ++tears_;
+        }
+    }
+    uint32_t tears() const override { return tears_; }
     double last_step_seconds() const override { return step_seconds_; }
 
     void pin(uint32_t i, vec3 world_target) override {
@@ -218,6 +234,7 @@ private:
     double step_seconds_ = 0;
     typename Ex::GraphCache graph_;
     uint64_t version_ = 0;
+    uint32_t tears_ = 0;
 };
 
 }  // namespace tc

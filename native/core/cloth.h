@@ -50,8 +50,10 @@ public:
 
     // Advances by dt; throws TC_ERROR_DIVERGED with the state restored.
     virtual void step(float dt) = 0;
-    // Seconds the last step took, from device events on CUDA.
+    // Seconds the last step took (solve only), from device events on CUDA.
     virtual double last_step_seconds() const = 0;
+    // Tears made by steps so far (see SolverParams::tear_strain).
+    virtual uint32_t tears() const = 0;
 
     virtual void pin(uint32_t vertex, vec3 target) = 0;
     virtual void unpin(uint32_t vertex) = 0;

@@ -29,6 +29,10 @@ struct SolverParams {
     float friction = 0.3f;
     float collision_margin = 0.005f;
     float max_speed = 1000.0f;
+    // Tearing: a face whose largest principal stretch passes tear_strain tears
+    // through, perpendicular to it; at most tear_per_step tears a step. 0 = off.
+    float tear_strain = 0.0f;
+    uint32_t tear_per_step = 1;
 };
 
 struct CutParams {

@@ -44,16 +44,14 @@ TC_HD TC_INLINE void deformation(const vec3 x[3], const vec2 G[3], vec3& c0, vec
     c1 = x[0] * G[0].y + x[1] * G[1].y + x[2] * G[2].y;
 }
 
-// Projection of F = [c0 c1] onto deformations whose singular values lie in
-// [smin, smax]: P = U clamp(S) V^T, from the eigen-decomposition of F^T F.
-TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, vec3& p0, vec3& p1) {
+// Largest singular value s1 of F = [c0 c1] and its right singular vector
+// (vx, vy), the principal stretch direction in the rest frame, from the
+// eigen-decomposition of F^T F.
+TC_HD TC_INLINE float principal_stretch(vec3 c0, vec3 c1, float& vx, float& vy) {
     const float a = dot(c0, c0), b = dot(c0, c1), c = dot(c1, c1);
     const float half_tr = 0.5f * (a + c);
     const float hd = 0.5f * (a - c);
     const float disc = sqrtf(hd * hd + b * b);
-    const float l1 = half_tr + disc;
-    // eigenvector of the larger eigenvalue
-    float vx, vy;
     if (disc > 1e-20f) {
         if (hd >= 0.0f) {
             vx = hd + disc;
@@ -69,10 +67,17 @@ TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, ve
         vx = 1.0f;
         vy = 0.0f;
     }
+    return sqrtf(half_tr + disc);
+}
+
+// Projection of F = [c0 c1] onto deformations whose singular values lie in
+// [smin, smax]: P = U clamp(S) V^T.
+TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, vec3& p0, vec3& p1) {
+    float vx, vy;
+    const float s1 = principal_stretch(c0, c1, vx, vy);
     // s2 from |c0 x c1| = s1 s2 rather than sqrt(l2): half_tr - disc cancels
     // when the triangle is nearly collapsed, and the noise would pass for a
     // singular value
-    const float s1 = sqrtf(l1);
     const float s2 = s1 > 1e-12f ? length(cross(c0, c1)) / s1 : 0.0f;
     // u1 = F v1 / s1; u2 = F v2 / |F v2| with v2 = (-vy, vx)
     const vec3 f1 = c0 * vx + c1 * vy;

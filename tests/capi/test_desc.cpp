@@ -52,6 +52,12 @@ std::vector<BadDesc> bad_descs() {
          TC_ERROR_INVALID_ARGUMENT},
         {"cut_face_margin < 0", "cut_face_margin", [](tc_cloth_desc& d) { d.cut_face_margin = -0.01f; },
          TC_ERROR_INVALID_ARGUMENT},
+        {"tear_strain in (0, 1]", "tear_strain", [](tc_cloth_desc& d) { d.tear_strain = 1.0f; },
+         TC_ERROR_INVALID_ARGUMENT},
+        {"tear_strain < 0", "tear_strain", [](tc_cloth_desc& d) { d.tear_strain = -1.5f; }, TC_ERROR_INVALID_ARGUMENT},
+        {"tear_per_step 0", "tear_per_step", [](tc_cloth_desc& d) { d.tear_per_step = 0; }, TC_ERROR_INVALID_ARGUMENT},
+        {"tear_per_step 65", "tear_per_step", [](tc_cloth_desc& d) { d.tear_per_step = 65; },
+         TC_ERROR_INVALID_ARGUMENT},
         {"struct_size 0", nullptr, [](tc_cloth_desc& d) { d.struct_size = 0; }, TC_ERROR_STRUCT_SIZE},
         {"struct_size too small", nullptr,
          [](tc_cloth_desc& d) { d.struct_size = uint32_t(sizeof(tc_cloth_desc) - 4); }, TC_ERROR_STRUCT_SIZE},
@@ -79,6 +85,7 @@ std::vector<BadDesc> bad_descs() {
         {"max_speed", [](tc_cloth_desc& d) { return &d.max_speed; }},
         {"cut_snap", [](tc_cloth_desc& d) { return &d.cut_snap; }},
         {"cut_face_margin", [](tc_cloth_desc& d) { return &d.cut_face_margin; }},
+        {"tear_strain", [](tc_cloth_desc& d) { return &d.tear_strain; }},
     };
     static std::vector<std::string> names;  // keeps the c_str()s alive
     names.clear();
@@ -151,6 +158,8 @@ TEST_CASE("the documented range ends are accepted", "[desc]") {
         {"friction 1", [](tc_cloth_desc& d) { d.friction = 1; }},
         {"cut_snap 0", [](tc_cloth_desc& d) { d.cut_snap = 0; }},
         {"cut_snap 0.45", [](tc_cloth_desc& d) { d.cut_snap = 0.45f; }},
+        {"tear_strain 1.01", [](tc_cloth_desc& d) { d.tear_strain = 1.01f; }},
+        {"tear_per_step 64", [](tc_cloth_desc& d) { d.tear_per_step = 64; }},
         {"cut_face_margin 0", [](tc_cloth_desc& d) { d.cut_face_margin = 0; }},
         {"cut_face_margin 0.3", [](tc_cloth_desc& d) { d.cut_face_margin = 0.3f; }},
         {"ground on", [](tc_cloth_desc& d) { d.ground_enabled = 1, d.ground_height = -10; }},

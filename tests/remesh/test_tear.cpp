@@ -1,0 +1,77 @@
+// test_tear.cpp - a strip pulled apart tears through its faces, across the
+// pull: the tear starts where the stretch passes the threshold and runs
+// perpendicular to the principal stretch until the strip is in two.
+#include "remesh_support.h"
+
+using namespace tct;
+
+TEST(Tear, StripPulledApartTearsAcrossThePull) {
+    auto be = backend_under_test();
+    const uint32_t nu = 24, nv = 8;
+    const tc::HostMesh m = grid_mesh(nu, nv, 0.2f, 4, 1.0f, 0.4f);
+    tc::SolverParams sp;
+    sp.gravity = vec3{0, 0, 0};
+    sp.tear_strain = 1.25f;
+    auto c = be->create_cloth(m, sp, tc::CutParams{});
+    const double area0 = total_area(m.positions, m.faces);
+    std::vector<uint32_t> right;
+    for (uint32_t j = 0; j <= nv; ++j) {
+        const uint32_t l = j * (nu + 1), r = l + nu;
+        c->pin(l, m.positions[l]);
+        right.push_back(r);
+    }
+    int frames = 0;
+    uint32_t pieces = 1;
+    for (; frames < 400 && pieces < 2; ++frames) {
+        const float pull = 0.004f * float(frames + 1);  // the right edge moves out 4 mm a frame
+        for (uint32_t r : right) c->pin(r, m.positions[r] + vec3{pull, 0, 0});
+        c->step(1.0f / 60.0f);
+        pieces = c->pieces(nullptr);
+    }
+    const tc::ClothSnapshot s = c->snapshot();
+    expect_valid_mesh(s, area0, "tear");
+    std::printf("torn in two after %d frames, %u tears, %zu faces\n", frames, c->tears(), s.faces.size() / 3);
+    {
+        std::vector<uint32_t> ids(s.x.size());
+        std::vector<double> a(c->pieces(ids.data()), 0.0);
+        for (size_t f = 0; f < s.faces.size() / 3; ++f)
+            a[ids[s.faces[3 * f]]] += tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]);
+        for (double x : a) std::printf("  piece area %.5f\n", x);
+    }
+    ASSERT_EQ(pieces, 2u);
+    EXPECT_GT(c->tears(), 0u);
+    // the tear runs across the strip: the new boundary lies in a narrow band
+    // of x in the rest shape, not along the pull
+    std::map<std::pair<uint32_t, uint32_t>, int> und;
+    for (size_t f = 0; f < s.faces.size() / 3; ++f)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = s.faces[3 * f + k], b = s.faces[3 * f + (k + 1) % 3];
+            if (a > b) std::swap(a, b);
+            ++und[{a, b}];
+        }
+    float lo = 1e9f, hi = -1e9f;
+    for (auto& e : und) {
+        if (e.second != 1) continue;
+        for (uint32_t v : {e.first.first, e.first.second}) {
+            const vec3 p = s.rest[v];
+            if (p.y < 1e-4f || p.y > 0.4f - 1e-4f || p.x < 1e-4f || p.x > 1 - 1e-4f) continue;  // outer border
+            lo = std::min(lo, p.x);
+            hi = std::max(hi, p.x);
+        }
+    }
+    std::printf("tear band in rest x: [%.3f, %.3f]\n", lo, hi);
+    EXPECT_LT(hi - lo, 0.25f);
+}
+
+TEST(Tear, BelowTheThresholdNothingTears) {
+    auto be = backend_under_test();
+    tc::SolverParams sp;
+    sp.tear_strain = 3.0f;
+    auto c = be->create_cloth(grid_mesh(12, 12), sp, tc::CutParams{});
+    c->pin(12 * 13, vec3{0, 1, 0});
+    c->pin(12 * 13 + 12, vec3{1, 1, 0});
+    const uint32_t f0 = c->face_count();
+    for (int i = 0; i < 60; ++i) c->step(1.0f / 60.0f);
+    EXPECT_EQ(c->tears(), 0u);
+    EXPECT_EQ(c->face_count(), f0);
+}
