@@ -46,8 +46,8 @@ run_ctest() {  # backend
 }
 run_ctest cuda
 
-"$BUILD/bench/tearcloth_bench" --backend both --threads "${BENCH_CPU_THREADS:-2}" --cpu-sweep-max 40000 \
-  --scenes "$SCENES" --json "$OUT/bench.json" >"$OUT/bench.txt" 2>&1 || status=1
+"$BUILD/bench/tearcloth_bench" --backend cuda --scenes "$SCENES" --json "$OUT/bench_cuda.json" \
+  >"$OUT/bench.txt" 2>&1 || status=1
 cat "$OUT/bench.txt" | tee -a "$summary"
 
 "$BUILD/sample_host/tearcloth_scene16" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$OUT" \
@@ -69,5 +69,9 @@ if command -v compute-sanitizer >/dev/null; then
   note "compute-sanitizer memcheck (cuts, steps, pieces on the GPU): exit $r1 and $? ($(grep -cE 'ERROR SUMMARY: 0 errors' "$OUT/sanitizer.log") clean summaries)"
 fi
 run_ctest cpu
+# the CPU backend's figures, with the thread count of a 2-core machine
+"$BUILD/bench/tearcloth_bench" --backend cpu --threads "${BENCH_CPU_THREADS:-2}" --cpu-sweep-max 40000 \
+  --scenes "$SCENES" --json "$LOGS/bench_cpu.json" >>"$OUT/bench.txt" 2>&1 || status=1
+tail -8 "$OUT/bench.txt" | tee -a "$summary"
 note "== done, status $status"
 exit $status
