@@ -7,6 +7,7 @@
 #include "core/cloth_state.h"
 #include "core/params.h"
 #include "solver/element_math.h"
+#include "solver/hinge_incidence.h"
 
 namespace tc {
 
@@ -76,9 +77,8 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
         hw[e] = area_sum > 0.0f ? kbend * 3.0f / area_sum : 0.0f;
     });
 
-    // Per vertex: gather lumped mass and the Jacobi diagonal over its corners. A
-    // hinge is counted once: through the opposite-vertex slot of the face
-    // holding the vertex, or, for an endpoint, through the edge's first face.
+    // Per vertex: gather lumped mass and the Jacobi diagonal over its corners
+    // (each hinge once: see hinge_incidence.h).
     ex.for_each(V, [=] TC_HD(uint32_t v) {
         float m = 0.0f, d = 0.0f;
         for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
@@ -99,15 +99,8 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
             }
             d += fw[f] * dk;
             for (uint32_t j = 0; j < 3; ++j) {
-                const uint32_t e = fe[3 * f + (k + j) % 3];
-                if (hw[e] == 0.0f) continue;
-                uint32_t slot;
-                if (j == 0) {
-                    slot = (ef[2 * e] == f) ? 2u : 3u;
-                } else {
-                    if (ef[2 * e] != f) continue;
-                    slot = (edges[2 * e] == v) ? 0u : 1u;
-                }
+                uint32_t e, slot;
+                if (!hinge_of_corner(fe, ef, edges, f, k, j, v, e, slot) || hw[e] == 0.0f) continue;
                 const float kk = hk[4 * e + slot];
                 float dh = 0.0f;
                 for (uint32_t i = 0; i < 4; ++i) dh += (i == slot) ? kk * kk : fmaxf(kk * hk[4 * e + i], 0.0f);

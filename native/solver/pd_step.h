@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/params.h"
 #include "solver/element_math.h"
+#include "solver/hinge_incidence.h"
 
 namespace tc {
 
@@ -177,15 +178,8 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
                           R[2] * G[kk].x + R[5] * G[kk].y} *
                      wf;
                 for (uint32_t j = 0; j < 3; ++j) {
-                    const uint32_t e = fe[3 * f + (kk + j) % 3];
-                    if (hw[e] == 0.0f) continue;
-                    uint32_t slot;
-                    if (j == 0) {
-                        slot = (ef[2 * e] == f) ? 2u : 3u;
-                    } else {
-                        if (ef[2 * e] != f) continue;
-                        slot = (edges[2 * e] == i) ? 0u : 1u;
-                    }
+                    uint32_t e, slot;
+                    if (!hinge_of_corner(fe, ef, edges, f, kk, j, i, e, slot) || hw[e] == 0.0f) continue;
                     const float* h = hres + 3 * e;
                     r += vec3{h[0], h[1], h[2]} * (hw[e] * hk[4 * e + slot]);
                 }

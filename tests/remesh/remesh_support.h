@@ -57,6 +57,18 @@ inline tc::HostMesh grid_mesh(uint32_t nu, uint32_t nv, float jitter = 0.0f, uns
     return m;
 }
 
+// Number of faces on each undirected edge (1 on a boundary).
+inline std::map<std::pair<uint32_t, uint32_t>, int> undirected_edges(const std::vector<uint32_t>& faces) {
+    std::map<std::pair<uint32_t, uint32_t>, int> und;
+    for (size_t f = 0; f < faces.size() / 3; ++f)
+        for (int k = 0; k < 3; ++k) {
+            uint32_t a = faces[3 * f + k], b = faces[3 * f + (k + 1) % 3];
+            if (a > b) std::swap(a, b);
+            ++und[{a, b}];
+        }
+    return und;
+}
+
 // Invariants of every remesh: indices in range, no repeated or unused vertex,
 // edge-manifold with consistent winding, rest area conserved, and no face
 // thinner than the bound the snapping threshold guarantees.

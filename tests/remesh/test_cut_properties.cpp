@@ -102,13 +102,7 @@ TEST(CutProperties, NewBoundaryFollowsTheKnife) {
         const vec3 pts[2] = {{0.3f, -0.1f, 0}, {0.3f, 1.1f, 0}};
         ASSERT_GT(c->cut(tc::knife_from_blade(pts, 2, vec3{0, 0, 0.1f}), true), 0u);
         const tc::ClothSnapshot s = c->snapshot();
-        std::map<std::pair<uint32_t, uint32_t>, int> und;
-        for (size_t f = 0; f < s.faces.size() / 3; ++f)
-            for (int k = 0; k < 3; ++k) {
-                uint32_t a = s.faces[3 * f + k], b = s.faces[3 * f + (k + 1) % 3];
-                if (a > b) std::swap(a, b);
-                ++und[{a, b}];
-            }
+        const auto und = undirected_edges(s.faces);
         double worst = 0, sum = 0;
         int n = 0;
         std::set<uint32_t> seen;

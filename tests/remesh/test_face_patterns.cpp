@@ -96,13 +96,7 @@ TEST(FacePatterns, CutPointOnASharedEdgeSplitsTheNeighbourToo) {
     EXPECT_EQ(o.pieces, 1u);
     // every face around the diagonal's CutPoint uses it: no T-junction
     const tc::ClothSnapshot& s = o.snap;
-    std::map<std::pair<uint32_t, uint32_t>, int> und;
-    for (size_t f = 0; f < s.faces.size() / 3; ++f)
-        for (int k = 0; k < 3; ++k) {
-            uint32_t a = s.faces[3 * f + k], b = s.faces[3 * f + (k + 1) % 3];
-            if (a > b) std::swap(a, b);
-            ++und[{a, b}];
-        }
+    const auto und = undirected_edges(s.faces);
     int boundary = 0;
     for (auto& e : und) boundary += e.second == 1;
     // the outer square has 4 boundary edges; the crack is closed at both

@@ -42,13 +42,7 @@ TEST(Tear, StripPulledApartTearsAcrossThePull) {
     EXPECT_GT(c->tears(), 0u);
     // the tear runs across the strip: the new boundary lies in a narrow band
     // of x in the rest shape, not along the pull
-    std::map<std::pair<uint32_t, uint32_t>, int> und;
-    for (size_t f = 0; f < s.faces.size() / 3; ++f)
-        for (int k = 0; k < 3; ++k) {
-            uint32_t a = s.faces[3 * f + k], b = s.faces[3 * f + (k + 1) % 3];
-            if (a > b) std::swap(a, b);
-            ++und[{a, b}];
-        }
+    const auto und = undirected_edges(s.faces);
     float lo = 1e9f, hi = -1e9f;
     for (auto& e : und) {
         if (e.second != 1) continue;
