@@ -8,6 +8,7 @@
 //                   [--scenes DIR] [--json FILE]
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -192,6 +193,44 @@ struct Bench {
                            {"frame_with_cut", summary_json(fr)}});
     }
 
+    // Paper scene 18: a picked vertex pulled until the cloth tears; the tear
+    // runs inside the step, so frames are timed on the host clock (the step
+    // ends with a sync anyway).
+    void scene18(const std::string& file, const std::string& label) {
+        tc::HostMesh m;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) return;
+        tc::SolverParams p = params();
+        p.tear_strain = 1.5f;
+        auto c = be->create_cloth(m, p, tc::CutParams{});
+        for (uint32_t v : tcb::top_corners(m)) c->pin(v, m.positions[v]);
+        uint32_t picked = 0;
+        float best = 1e30f;
+        for (uint32_t i = 0; i < m.positions.size(); ++i) {
+            const float d = tc::length(m.positions[i] - tc::vec3{0.5f, 0.0f, 0.0f});
+            if (d < best) best = d, picked = i;
+        }
+        std::vector<double> plain, torn;
+        for (int f = 0; f < opt.frames; ++f) {
+            c->pull(picked, tc::vec3{0.0f, -0.02f * float(f), 0.3f});  // a growing pull, down and out
+            const uint32_t t0 = c->tears();
+            const auto w0 = std::chrono::steady_clock::now();
+            c->step(1.0f / 60.0f);
+            const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+            (c->tears() > t0 ? torn : plain).push_back(w);
+        }
+        const Summary sp = tcb::summarize(plain), st = tcb::summarize(torn);
+        std::printf("%-6s %-22s %9u %10.3f %10s %10.3f %10s %8s  (%u tears, %u pieces)\n", name.c_str(),
+                    label.c_str(), uint32_t(m.faces.size() / 3), sp.median * 1e3, "-", st.median * 1e3, "-", "-",
+                    c->tears(), c->pieces(nullptr));
+        out.push_back(json{{"backend", name},
+                           {"scene", label},
+                           {"faces", uint32_t(m.faces.size() / 3)},
+                           {"tear_strain", p.tear_strain},
+                           {"tears", c->tears()},
+                           {"frame_without_tear", summary_json(sp)},
+                           {"frame_with_tear", summary_json(st)}});
+    }
+
     void sweep(uint32_t max_faces) {
         for (uint32_t target : {10000u, 40000u, 160000u, 640000u, 1000000u, 2000000u}) {
             if (target > max_faces) break;
@@ -277,6 +316,8 @@ int main(int argc, char** argv) {
             bench.scene16("cloth_9022.obj", "16b six cuts");
             bench.scene16("cloth_38298.obj", "16c six cuts");
             bench.scene17("cloth_38298.obj");
+            bench.scene18("cloth_2822.obj", "18a pull tear");
+            bench.scene18("cloth_9022.obj", "18b pull tear");
             bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
             all[b] = json{{"device", bench.be->device_name()},
                           {"copy_bandwidth_GBps", bench.bandwidth * 1e-9},
