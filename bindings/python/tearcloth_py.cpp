@@ -133,7 +133,7 @@ const Field kClothFields[] = {
     TC_FIELD(F32, chebyshev_rho),    TC_FIELD(U32, chebyshev_delay),   TC_FIELD(F32, relaxation),
     TC_FIELD(U32, ground_enabled),   TC_FIELD(F32, ground_height),     TC_FIELD(F32, friction),
     TC_FIELD(F32, collision_margin), TC_FIELD(F32, max_speed),         TC_FIELD(F32, cut_snap),
-    TC_FIELD(F32, cut_face_margin),
+    TC_FIELD(F32, cut_face_margin),  TC_FIELD(F32, tear_strain),       TC_FIELD(U32, tear_per_step),
 };
 #undef TC_FIELD
 

@@ -125,3 +125,29 @@ def test_cut_screen_row_major_matrix_cuts_where_the_camera_looks(ctx):
     assert cloth.cut_screen(_ortho_camera(), [[-0.4, -1.2], [-0.4, 1.2]]) > 0
     assert cloth.piece_count() == 2
     np.testing.assert_allclose(_rest_piece_areas(cloth), [0.3, 0.7], atol=1e-4)
+
+
+def test_pulled_strip_tears_in_two(ctx):
+    """With tear_strain set, pulling the ends of a strip apart tears it through
+    its faces into two pieces of the strip's total area."""
+    nu, nv = 20, 6
+    cloth = ctx.create_grid(width=1.0, height=0.3, res_u=nu, res_v=nv, gravity=(0.0, 0.0, 0.0), tear_strain=1.25)
+    rest = cloth.rest_positions
+    left = [j * (nu + 1) for j in range(nv + 1)]
+    right = [j * (nu + 1) + nu for j in range(nv + 1)]
+    for v in left:
+        cloth.pin(v, rest[v])
+    for frame in range(400):
+        for v in right:
+            cloth.pin(v, rest[v] + np.array([0.004 * (frame + 1), 0.0, 0.0]))
+        cloth.step(1.0 / 60.0)
+        if cloth.piece_count() >= 2:
+            break
+    assert cloth.piece_count() == 2
+    ids = cloth.piece_ids()
+    tri = cloth.indices
+    p = cloth.rest_positions
+    area = 0.5 * np.linalg.norm(np.cross(p[tri[:, 1]] - p[tri[:, 0]], p[tri[:, 2]] - p[tri[:, 0]]), axis=1)
+    pieces = np.bincount(ids[tri[:, 0]], weights=area)
+    assert pieces.sum() == pytest.approx(0.3, rel=1e-5)
+    assert pieces.min() > 0.03  # torn across, not a crumb off the edge
