@@ -35,7 +35,7 @@ def test_cloth_desc_defaults_are_the_documented_ones():
     expected = dict(density=0.2, stretch_stiffness=2000, bend_stiffness=0.002, strain_min=1.0, strain_max=1.0,
                     damping=0.1, substeps=10, iterations=8, chebyshev_rho=0.8, chebyshev_delay=5,
                     relaxation=1.0, ground_enabled=0, ground_height=0.0, friction=0.3, collision_margin=0.005,
-                    max_speed=1000, cut_snap=0.1, cut_face_margin=0.1)
+                    max_speed=1000, cut_snap=0.1, cut_face_margin=0.1, tear_strain=0.0, tear_per_step=1)
     for k, v in expected.items():
         assert d[k] == pytest.approx(v, rel=1e-6), k
     assert d["gravity"] == pytest.approx((0.0, -9.81, 0.0))

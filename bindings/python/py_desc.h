@@ -1,0 +1,137 @@
+// py_desc.h - tc_cloth_desc fields by name, for keyword arguments and desc dictionaries.
+#pragma once
+
+#include <pybind11/eval.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <functional>
+#include <limits>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+#include "tearcloth.h"
+#include "py_arrays.h"
+
+namespace py = pybind11;
+
+namespace tcpy {
+
+
+enum class FieldKind { F32, U32, VEC3 };
+struct Field {
+    const char* name;
+    FieldKind kind;
+    size_t offset;
+};
+
+#define TC_FIELD(kind, name) Field{#name, FieldKind::kind, offsetof(tc_cloth_desc, name)}
+inline const Field kClothFields[] = {
+    TC_FIELD(F32, density),          TC_FIELD(F32, stretch_stiffness), TC_FIELD(F32, bend_stiffness),
+    TC_FIELD(F32, strain_min),       TC_FIELD(F32, strain_max),        TC_FIELD(F32, damping),
+    TC_FIELD(VEC3, gravity),         TC_FIELD(U32, substeps),          TC_FIELD(U32, iterations),
+    TC_FIELD(F32, chebyshev_rho),    TC_FIELD(U32, chebyshev_delay),   TC_FIELD(F32, relaxation),
+    TC_FIELD(U32, ground_enabled),   TC_FIELD(F32, ground_height),     TC_FIELD(F32, friction),
+    TC_FIELD(F32, collision_margin), TC_FIELD(F32, max_speed),         TC_FIELD(F32, cut_snap),
+    TC_FIELD(F32, cut_face_margin),  TC_FIELD(F32, tear_strain),       TC_FIELD(U32, tear_per_step),
+};
+#undef TC_FIELD
+
+inline const Field* find_field(const std::string& name) {
+    for (const Field& f : kClothFields)
+        if (name == f.name) return &f;
+    return nullptr;
+}
+
+inline std::string field_names() {
+    std::string s;
+    for (const Field& f : kClothFields) {
+        if (!s.empty()) s += ", ";
+        s += f.name;
+    }
+    return s;
+}
+
+// Writes the keyword arguments over `d`. Unknown names raise TypeError (as a
+// Python function does for an unexpected keyword); values the C struct cannot
+// hold (a negative count, a non-number) raise TypeError/ValueError. Range
+// checks are the library's: tc_cloth_set_desc / create answer them.
+inline void apply_desc_kwargs(tc_cloth_desc& d, const py::dict& kw) {
+    for (auto item : kw) {
+        const std::string key = py::str(item.first);
+        const Field* f = find_field(key);
+        if (!f)
+            throw py::type_error("unexpected keyword argument '" + key + "' (cloth desc fields are: " + field_names() +
+                                 ")");
+        char* base = reinterpret_cast<char*>(&d) + f->offset;
+        const py::handle v = item.second;
+        switch (f->kind) {
+            case FieldKind::F32: {
+                if (!PyNumber_Check(v.ptr()) || PyComplex_Check(v.ptr()))
+                    throw py::type_error(key + " must be a number");
+                const float x = static_cast<float>(py::float_(py::reinterpret_borrow<py::object>(v)).cast<double>());
+                std::memcpy(base, &x, sizeof x);
+                break;
+            }
+            case FieldKind::U32: {
+                // int, bool or a numpy integer (anything with __index__), not a float
+                if (!PyIndex_Check(v.ptr())) throw py::type_error(key + " must be an integer (or bool)");
+                const py::int_ x = py::reinterpret_steal<py::int_>(PyNumber_Index(v.ptr()));
+                if (!x) throw py::error_already_set();
+                if (x < py::int_(0) || x > py::int_(std::numeric_limits<uint32_t>::max()))
+                    throw py::value_error(key + " must lie in [0, 2^32)");
+                const uint32_t u = x.cast<uint32_t>();
+                std::memcpy(base, &u, sizeof u);
+                break;
+            }
+            case FieldKind::VEC3: {
+                const std::array<float, 3> g = as_vec3(v, key.c_str());
+                std::memcpy(base, g.data(), sizeof(float) * 3);
+                break;
+            }
+        }
+    }
+}
+
+inline py::dict desc_to_dict(const tc_cloth_desc& d) {
+    py::dict out;
+    for (const Field& f : kClothFields) {
+        const char* base = reinterpret_cast<const char*>(&d) + f.offset;
+        switch (f.kind) {
+            case FieldKind::F32: {
+                float x;
+                std::memcpy(&x, base, sizeof x);
+                out[f.name] = x;
+                break;
+            }
+            case FieldKind::U32: {
+                uint32_t x;
+                std::memcpy(&x, base, sizeof x);
+                out[f.name] = x;
+                break;
+            }
+            case FieldKind::VEC3: {
+                float g[3];
+                std::memcpy(g, base, sizeof g);
+                out[f.name] = py::make_tuple(g[0], g[1], g[2]);
+                break;
+            }
+        }
+    }
+    return out;
+}
+
+inline tc_cloth_desc default_cloth_desc() {
+    tc_cloth_desc d;
+    tc_cloth_desc_default(&d);
+    return d;
+}
+
+
+}  // namespace tcpy
