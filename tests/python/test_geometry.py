@@ -165,7 +165,7 @@ def test_scene_obj_hangs_with_bounded_stretch(ctx, scenes_dir):
     assert r.min() > 0.8
 
 
-@pytest.mark.xfail(strict=False, reason="library: with the default solver settings (10 substeps x 8 Jacobi "
+@pytest.mark.xfail(strict=True, reason="known limitation: with the default solver settings (10 substeps x 8 Jacobi "
                                         "iterations) the edges next to the two pins of this 1490-vertex mesh "
                                         "stretch to ~1.5x their rest length although strain_max is 1")
 def test_scene_obj_hangs_without_overstretching_with_default_settings(ctx, scenes_dir):

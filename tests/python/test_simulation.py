@@ -214,7 +214,7 @@ def test_push_then_release_with_default_solver_settings(ctx):
     assert 0.6 < np.linalg.norm(velocity) / np.linalg.norm(expect) < 1.1
 
 
-@pytest.mark.xfail(strict=False, reason="library: the truncated Jacobi/Chebyshev solve (10 substeps x 8 "
+@pytest.mark.xfail(strict=True, reason="known limitation: the truncated Jacobi/Chebyshev solve (10 substeps x 8 "
                                         "iterations) does not conserve linear momentum: ~5% of a one-vertex "
                                         "impulse is lost in-plane and the out-of-plane COM velocity wanders "
                                         "between 0.81 and 0.99 of F dt / M")
