@@ -20,5 +20,7 @@ fi
 
 PY=${PYTHON:-python3}
 if ! $PY -c "import pybind11, numpy, pytest, scikit_build_core" >/dev/null 2>&1; then
-  $PY -m pip install -q pybind11 numpy pytest scikit-build-core
+  # a distribution's own Python may refuse pip (PEP 668): then say it is meant
+  $PY -m pip install -q pybind11 numpy pytest scikit-build-core ||
+    $PY -m pip install -q --break-system-packages pybind11 numpy pytest scikit-build-core
 fi
