@@ -50,20 +50,16 @@ ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp, vec3 
     st.face_count = static_cast<uint32_t>(m.faces.size() / 3);
     std::vector<vec3> local(m.positions);
     for (vec3& q : local) q = q - anchor;
-    st.x = make_array(mem, local);
-    st.rest = make_array(mem, local);
-    st.v = Array<vec3>(mem, V);
+    st.allocate(mem, V);
+    st.x.upload(local);
+    st.rest.upload(local);
     st.v.set_zero();
-    st.uv = Array<vec2>(mem, V);
     if (m.uvs.size() == V)
         st.uv.upload(m.uvs);
     else
         st.uv.set_zero();
-    st.pinned = Array<uint32_t>(mem, V);
     st.pinned.set_zero();
-    st.pin_target = Array<vec3>(mem, V);
     st.pin_target.set_zero();
-    st.force = Array<vec3>(mem, V);
     st.force.set_zero();
     st.faces = make_array(mem, m.faces);
     st.topo = build_topology(ex, V, st.faces.data(), st.face_count);

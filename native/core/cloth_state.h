@@ -33,10 +33,8 @@ struct Constraints {
     Array<float> diag;
 };
 
-struct ClothState {
-    uint32_t vertex_count = 0;
-    uint32_t face_count = 0;
-
+// The per-vertex arrays, shared by the cloth's state and a cut's refined mesh.
+struct VertexAttributes {
     Array<vec3> x;     // positions
     Array<vec3> v;     // velocities
     Array<vec3> rest;  // rest (material) positions
@@ -44,6 +42,31 @@ struct ClothState {
     Array<uint32_t> pinned;  // 1 if held at pin_target
     Array<vec3> pin_target;
     Array<vec3> force;  // external force held on each vertex
+
+    void allocate(Memory& m, uint32_t n) {
+        x = Array<vec3>(m, n);
+        v = Array<vec3>(m, n);
+        rest = Array<vec3>(m, n);
+        uv = Array<vec2>(m, n);
+        pinned = Array<uint32_t>(m, n);
+        pin_target = Array<vec3>(m, n);
+        force = Array<vec3>(m, n);
+    }
+    // The first n vertices of o (same memory space).
+    void copy_prefix_from(const VertexAttributes& o, uint32_t n) {
+        x.copy_from(o.x, n);
+        v.copy_from(o.v, n);
+        rest.copy_from(o.rest, n);
+        uv.copy_from(o.uv, n);
+        pinned.copy_from(o.pinned, n);
+        pin_target.copy_from(o.pin_target, n);
+        force.copy_from(o.force, n);
+    }
+};
+
+struct ClothState : VertexAttributes {
+    uint32_t vertex_count = 0;
+    uint32_t face_count = 0;
     Array<uint32_t> faces;  // #F by 3
 
     Topology topo;

@@ -93,13 +93,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const uint32_t NV = wm.vertex_count;
     out.vertex_count = NV;
     out.face_count = rm.face_count;
-    out.x = Array<vec3>(mem, NV);
-    out.v = Array<vec3>(mem, NV);
-    out.rest = Array<vec3>(mem, NV);
-    out.uv = Array<vec2>(mem, NV);
-    out.pinned = Array<uint32_t>(mem, NV);
-    out.pin_target = Array<vec3>(mem, NV);
-    out.force = Array<vec3>(mem, NV);
+    out.allocate(mem, NV);
     {
         const uint32_t* src = wm.source.data();
         const uint32_t* orig = wm.is_original.data();

@@ -13,12 +13,8 @@
 
 namespace tc {
 
-struct RefinedMesh {
+struct RefinedMesh : VertexAttributes {
     uint32_t vertex_count = 0, face_count = 0;
-    Array<vec3> x, v, rest;
-    Array<vec2> uv;
-    Array<uint32_t> pinned;
-    Array<vec3> pin_target, force;
     Array<uint32_t> faces;     // #F' by 3
     Array<uint32_t> side_cut;  // #F' 3-bit masks: side opposite corner j is a CutEdge
 };
@@ -62,22 +58,10 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
     const uint32_t R = V + n_ecp + n_fcp;
     r.vertex_count = R;
     r.face_count = n_sub;
-    r.x = Array<vec3>(mem, R);
-    r.v = Array<vec3>(mem, R);
-    r.rest = Array<vec3>(mem, R);
-    r.uv = Array<vec2>(mem, R);
-    r.pinned = Array<uint32_t>(mem, R);
-    r.pin_target = Array<vec3>(mem, R);
-    r.force = Array<vec3>(mem, R);
+    r.allocate(mem, R);
     r.faces = Array<uint32_t>(mem, 3 * size_t(n_sub));
     r.side_cut = Array<uint32_t>(mem, n_sub);
-    r.x.copy_from(st.x, V);
-    r.v.copy_from(st.v, V);
-    r.rest.copy_from(st.rest, V);
-    r.uv.copy_from(st.uv, V);
-    r.pinned.copy_from(st.pinned, V);
-    r.pin_target.copy_from(st.pin_target, V);
-    r.force.copy_from(st.force, V);
+    r.copy_prefix_from(st, V);
 
     vec3* rx = r.x.data();
     vec3* rv = r.v.data();
