@@ -17,7 +17,6 @@ struct vec3 {
 
 static_assert(sizeof(vec2) == 8 && sizeof(vec3) == 12, "vectors must pack like float arrays");
 
-TC_HD TC_INLINE vec3 make_vec3(float x, float y, float z) { return vec3{x, y, z}; }
 TC_HD TC_INLINE vec3 operator+(vec3 a, vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 TC_HD TC_INLINE vec3 operator-(vec3 a, vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
 TC_HD TC_INLINE vec3 operator-(vec3 a) { return {-a.x, -a.y, -a.z}; }

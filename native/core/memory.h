@@ -88,11 +88,6 @@ public:
     void set_zero() {
         if (n_) mem_->zero(ptr_, n_ * sizeof(T));
     }
-    Array clone() const {
-        Array a(*mem_, n_);
-        a.copy_from(*this, n_);
-        return a;
-    }
 
 private:
     void release() {

@@ -27,11 +27,6 @@ struct CutResult {
     ClothState state;
 };
 
-// Segments whose crossings with a face put a CutPoint inside it: the knife's
-// two ends, the ribbon lines where the knife turns, and its two rails (the
-// depth limits of the blade).
-void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3>& q);
-
 template <class Ex>
 CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_space, const CutParams& cp,
                    const SolverParams& sp, CutTimings& tm) {

@@ -84,12 +84,6 @@ bool knife_from_screen(const float view_proj[16], const vec2* pts, uint32_t coun
     return true;
 }
 
-}  // namespace tc
-
-#include "remesh/cut_mesh.h"
-
-namespace tc {
-
 void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3>& q) {
     const uint32_t n = k.size();
     p.clear();

@@ -24,4 +24,9 @@ Knife knife_from_blade(const vec3* points, uint32_t count, vec3 blade);
 // matrix is singular.
 bool knife_from_screen(const float view_proj[16], const vec2* points_ndc, uint32_t count, Knife& out);
 
+// Segments whose crossings with a face put a CutPoint inside it: the knife's
+// two ends, the ribbon lines where the knife turns, and its two rails (the
+// depth limits of the blade). #S segments p[i] -> q[i] out.
+void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3>& q);
+
 }  // namespace tc
