@@ -40,7 +40,7 @@ note "build: $(( $(date +%s) - t0 )) s"
 export TC_SCENES_DIR=$SCENES
 status=0
 run_ctest() {  # backend
-  TC_TEST_BACKEND=$1 ctest --test-dir "$BUILD" --output-on-failure --timeout 400 >"$OUT/ctest_$1.log" 2>&1 || status=1
+  TC_TEST_BACKEND=$1 ctest --test-dir "$BUILD" --output-on-failure --timeout ${CTEST_TIMEOUT:-150} >"$OUT/ctest_$1.log" 2>&1 || status=1
   note "ctest ($1 backend): $(grep -E 'tests passed|tests failed' "$OUT/ctest_$1.log" | tail -1)"
   grep -hE "^ *[0-9]+/[0-9]+ Test|SKIPPED|FAILED|Failure" "$OUT/ctest_$1.log" | head -30 >>"$summary"
 }
