@@ -53,7 +53,8 @@ set(TC_NATIVE_SOURCES
   capi/src/api_context.cpp
   capi/src/api_desc.cpp
   capi/src/api_cloth.cpp
-  capi/src/api_cut.cpp)
+  capi/src/api_cut.cpp
+  capi/src/api_heat.cpp)
 if(TC_HAVE_CUDA)
   list(APPEND TC_NATIVE_SOURCES native/backends/backend_cuda.cu)
 else()

@@ -40,6 +40,9 @@ inline const Field kClothFields[] = {
     TC_FIELD(U32, ground_enabled),   TC_FIELD(F32, ground_height),     TC_FIELD(F32, friction),
     TC_FIELD(F32, collision_margin), TC_FIELD(F32, max_speed),         TC_FIELD(F32, cut_snap),
     TC_FIELD(F32, cut_face_margin),  TC_FIELD(F32, tear_strain),       TC_FIELD(U32, tear_per_step),
+    TC_FIELD(F32, heat_diffusivity), TC_FIELD(F32, heat_cooling),      TC_FIELD(F32, ambient_temperature),
+    TC_FIELD(F32, shrink_temperature), TC_FIELD(F32, melt_temperature), TC_FIELD(F32, shrink_max),
+    TC_FIELD(U32, heat_iterations),
 };
 #undef TC_FIELD
 

@@ -194,6 +194,29 @@ public:
         std::lock_guard<std::mutex> l(ctx_->mutex());
         check(tc_cloth_set_spheres(handle(), n ? a.data() : nullptr, as_u32_count(n, "sphere count")));
     }
+    void set_heat_sources(const py::object& sources) {
+        farray a;
+        py::ssize_t n = 0;
+        if (!sources.is_none()) a = as_rows(sources, 5, "sources", &n);
+        std::lock_guard<std::mutex> l(ctx_->mutex());
+        check(tc_cloth_set_heat_sources(handle(), n ? a.data() : nullptr, as_u32_count(n, "heat source count")));
+    }
+    void set_temperatures(const py::object& values) {
+        farray a = farray::ensure(values);
+        if (!a || a.ndim() != 1) {
+            PyErr_Clear();
+            throw py::value_error("temperatures must be a 1-D array of one value per vertex");
+        }
+        std::lock_guard<std::mutex> l(ctx_->mutex());
+        check(tc_cloth_set_temperatures(handle(), a.data(), as_u32_count(a.shape(0), "temperature count")));
+    }
+    py::array_t<float> temperatures() {
+        std::lock_guard<std::mutex> l(ctx_->mutex());
+        const uint32_t n = counts_locked().first;
+        py::array_t<float> out(static_cast<py::ssize_t>(n));
+        check(tc_cloth_read_temperatures(handle(), out.mutable_data(), n));
+        return out;
+    }
     void set_desc(const py::kwargs& kw) {
         tc_cloth_desc d = desc_;
         apply_desc_kwargs(d, kw);
@@ -523,6 +546,12 @@ class Error(RuntimeError):
              "Holds an external force (N) on a vertex until changed; zero releases.")
         .def("set_spheres", &Cloth::set_spheres, py::arg("spheres"),
              "Sphere colliders (N,4) rows (cx, cy, cz, r); None or empty removes all.")
+        .def("set_heat_sources", &Cloth::set_heat_sources, py::arg("sources"),
+             "Heat sources (N,5) rows (cx, cy, cz, radius, rate in degrees/s); None or empty removes all. "
+             "Turns heat on: steps then diffuse, shrink and melt (melting removes vertices).")
+        .def("set_temperatures", &Cloth::set_temperatures, py::arg("temperatures"),
+             "Sets one temperature per vertex and turns heat on.")
+        .def("temperatures", &Cloth::temperatures, "Per-vertex temperatures, shape (V,).")
         .def("set_desc", &Cloth::set_desc,
              "Changes tc_cloth_desc fields by keyword; the others keep their current values.")
         .def_property_readonly("desc", &Cloth::desc, "The current tc_cloth_desc as a dict.")

@@ -33,6 +33,7 @@
 #define TEARCLOTH_H
 
 #include <stdint.h>
+#include <stddef.h> /* offsetof */
 
 #if defined(_WIN32) || defined(__CYGWIN__)
 #  if defined(TC_BUILDING_LIBRARY)
@@ -53,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 0
+#define TC_VERSION_MINOR 1
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -67,7 +68,7 @@ enum tc_status_values {
     TC_ERROR_NON_FINITE = 4,          /* a NaN or infinite number in the input */
     TC_ERROR_OUT_OF_RANGE = 5,        /* a vertex or index past the end */
     TC_ERROR_CAPACITY_TOO_SMALL = 6,  /* the caller's buffer is too small */
-    TC_ERROR_STRUCT_SIZE = 7,         /* struct_size is smaller than version 1's struct */
+    TC_ERROR_STRUCT_SIZE = 7,         /* struct_size is smaller than the struct's version 1.0 */
     TC_ERROR_INVALID_MESH = 8,        /* index count not a multiple of 3, empty mesh, unused vertex */
     TC_ERROR_DEGENERATE_TRIANGLE = 9, /* a triangle repeats a vertex or has (near) zero area */
     TC_ERROR_NON_MANIFOLD = 10,       /* an edge with more than two triangles, or inconsistent winding */
@@ -128,7 +129,24 @@ typedef struct tc_cloth_desc {
                                  stretch, during tc_cloth_step; 0 = never tears (default);
                                  else > 1 */
     uint32_t tear_per_step;   /* at most this many tears a step, [1, 64]; default 1 */
+    /* --- since 1.1: heat (on once tc_cloth_set_heat_sources or
+     * tc_cloth_set_temperatures is called). A 1.0 host's smaller struct gets
+     * these defaults. Temperatures are in degrees of any one scale. */
+    float heat_diffusivity;    /* m^2/s, >= 0; game-scale default 0.002 */
+    float heat_cooling;        /* Newton cooling towards ambient (1/s), >= 0; default 0.05 */
+    float ambient_temperature; /* the start and the cooling target; default 20 */
+    float shrink_temperature;  /* above it the rest shape shrinks, for good; default 120 */
+    float melt_temperature;    /* above it the cloth melts away: it is cut along this
+                                  isoline and the hot side removed; > shrink_temperature;
+                                  default 250 */
+    float shrink_max;          /* the rest size shrinks linearly to 1 - shrink_max at
+                                  melt_temperature; [0, 0.9]; default 0.3 */
+    uint32_t heat_iterations;  /* Jacobi iterations of the implicit heat step, [1, 64];
+                                  default 8 */
 } tc_cloth_desc;
+
+/* The size of tc_cloth_desc in version 1.0, the smallest struct_size accepted. */
+#define TC_CLOTH_DESC_SIZE_1_0 ((uint32_t)offsetof(tc_cloth_desc, heat_diffusivity))
 
 /* A rectangular cloth: res_u x res_v quads, each split in two triangles with
  * alternating diagonals. Vertex (i, j), 0 <= i <= res_u, 0 <= j <= res_v, has
@@ -200,6 +218,24 @@ TC_API tc_status tc_cloth_pull(tc_cloth* cloth, uint32_t vertex, const float for
 /* Sphere colliders, replacing the previous set: count (cx, cy, cz, radius)
  * quadruples; count 0 removes all. At most 64. */
 TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr, uint32_t count);
+
+/* ------------------------------------------------------------------- heat */
+
+/* Heat sources, replacing the previous set: count (cx, cy, cz, radius, rate)
+ * quintuples. Each heats the vertices within radius of its centre (current
+ * positions, world space) by rate * (1 - d^2 / radius^2)^2 degrees per
+ * second; a negative rate cools. count 0 removes all. At most 64.
+ * From the first call on, each tc_cloth_step also diffuses heat, cools the
+ * cloth towards desc.ambient_temperature, shrinks it above
+ * desc.shrink_temperature and melts it above desc.melt_temperature. A melt
+ * removes vertices: the survivors keep their order, so indices above the
+ * first melted vertex shift down; read the counts again after a step. */
+TC_API tc_status tc_cloth_set_heat_sources(tc_cloth* cloth, const float* sources_xyzrq, uint32_t count);
+/* Sets every vertex's temperature (count must be the vertex count) and turns
+ * heat on as tc_cloth_set_heat_sources does. */
+TC_API tc_status tc_cloth_set_temperatures(tc_cloth* cloth, const float* temperatures, uint32_t count);
+TC_API tc_status tc_cloth_read_temperatures(const tc_cloth* cloth, float* out_temperatures,
+                                            uint32_t capacity_vertices);
 
 /* ------------------------------------------------------------ read-back */
 

@@ -33,12 +33,6 @@ tc_status check_vertex(const ClothObj* c, uint32_t v, const char* fn) {
     return TC_OK;
 }
 
-tc_status check_capacity(uint32_t have, uint32_t need, const char* fn, const char* what) {
-    if (have < need)
-        return error(TC_ERROR_CAPACITY_TOO_SMALL, std::string(fn) + ": capacity " + std::to_string(have) + " " + what +
-                                                      " is less than the " + std::to_string(need) + " needed");
-    return TC_OK;
-}
 
 }  // namespace
 

@@ -37,6 +37,13 @@ TC_API void tc_cloth_desc_default(tc_cloth_desc* d) {
     d->cut_face_margin = cp.face_margin;
     d->tear_strain = sp.tear_strain;
     d->tear_per_step = sp.tear_per_step;
+    d->heat_diffusivity = sp.heat_diffusivity;
+    d->heat_cooling = sp.heat_cooling;
+    d->ambient_temperature = sp.ambient_temperature;
+    d->shrink_temperature = sp.shrink_temperature;
+    d->melt_temperature = sp.melt_temperature;
+    d->shrink_max = sp.shrink_max;
+    d->heat_iterations = sp.heat_iterations;
 }
 
 TC_API void tc_grid_desc_default(tc_grid_desc* g) {
@@ -63,12 +70,13 @@ tc_status bad(const char* field, const char* rule) {
 
 tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams& cp) {
     tc_cloth_desc d;
-    if (tc_status s = read_desc(in, d, tc_cloth_desc_default, "tc_cloth_desc")) return s;
+    if (tc_status s = read_desc(in, d, tc_cloth_desc_default, "tc_cloth_desc", TC_CLOTH_DESC_SIZE_1_0)) return s;
     const float fs[] = {d.density,          d.stretch_stiffness, d.bend_stiffness, d.strain_min,
                         d.strain_max,       d.damping,           d.gravity[0],     d.gravity[1],
                         d.gravity[2],       d.chebyshev_rho,     d.relaxation,     d.ground_height,
                         d.friction,         d.collision_margin,  d.max_speed,      d.cut_snap,
-                        d.cut_face_margin,  d.tear_strain};
+                        d.cut_face_margin,  d.tear_strain,       d.heat_diffusivity, d.heat_cooling,
+                        d.ambient_temperature, d.shrink_temperature, d.melt_temperature, d.shrink_max};
     for (float f : fs)
         if (!std::isfinite(f)) return error(TC_ERROR_NON_FINITE, "tc_cloth_desc holds a NaN or infinite number");
     if (!(d.density > 0)) return bad("density", "must be > 0");
@@ -89,6 +97,12 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     if (!(d.cut_face_margin >= 0 && d.cut_face_margin <= 0.3f)) return bad("cut_face_margin", "must lie in [0, 0.3]");
     if (!(d.tear_strain == 0 || d.tear_strain > 1)) return bad("tear_strain", "must be 0 (no tearing) or > 1");
     if (d.tear_per_step < 1 || d.tear_per_step > 64) return bad("tear_per_step", "must lie in [1, 64]");
+    if (!(d.heat_diffusivity >= 0)) return bad("heat_diffusivity", "must be >= 0");
+    if (!(d.heat_cooling >= 0)) return bad("heat_cooling", "must be >= 0");
+    if (!(d.melt_temperature > d.shrink_temperature))
+        return bad("melt_temperature", "must be above shrink_temperature");
+    if (!(d.shrink_max >= 0 && d.shrink_max <= 0.9f)) return bad("shrink_max", "must lie in [0, 0.9]");
+    if (d.heat_iterations < 1 || d.heat_iterations > 64) return bad("heat_iterations", "must lie in [1, 64]");
     sp.density = d.density;
     sp.stretch_stiffness = d.stretch_stiffness;
     sp.bend_stiffness = d.bend_stiffness;
@@ -108,6 +122,13 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     sp.max_speed = d.max_speed;
     sp.tear_strain = d.tear_strain;
     sp.tear_per_step = d.tear_per_step;
+    sp.heat_diffusivity = d.heat_diffusivity;
+    sp.heat_cooling = d.heat_cooling;
+    sp.ambient_temperature = d.ambient_temperature;
+    sp.shrink_temperature = d.shrink_temperature;
+    sp.melt_temperature = d.melt_temperature;
+    sp.shrink_max = d.shrink_max;
+    sp.heat_iterations = d.heat_iterations;
     cp.snap = d.cut_snap;
     cp.face_margin = d.cut_face_margin;
     return TC_OK;

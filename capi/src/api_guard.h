@@ -87,20 +87,30 @@ tc_status guarded(const char* function, F&& f) noexcept {
     return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                         \
                             std::string(::tc::api::current_function()) + ": the context handle is not live (destroyed or never made)")
 
-// Copies a versioned desc: the host's struct_size bytes over the defaults.
+// Copies a versioned desc: the host's struct_size bytes (at least the
+// struct's 1.0 size, min_size) over the defaults, so that an older host's
+// smaller struct gets the defaults of the fields it does not know and a newer
+// host's bigger one is read as far as this library knows it.
 template <class T>
-tc_status read_desc(const T* in, T& out, void (*defaults)(T*), const char* name) {
+tc_status read_desc(const T* in, T& out, void (*defaults)(T*), const char* name, size_t min_size = sizeof(T)) {
     defaults(&out);
     if (!in) return TC_OK;
-    if (in->struct_size < sizeof(T))
+    if (in->struct_size < min_size)
         return error(TC_ERROR_STRUCT_SIZE, std::string(name) + ".struct_size is " + std::to_string(in->struct_size) +
-                                               ", smaller than version 1's " + std::to_string(sizeof(T)) +
+                                               ", smaller than version 1.0's " + std::to_string(min_size) +
                                                " bytes: fill it with its _default() function first");
-    std::memcpy(&out, in, sizeof(T));
+    std::memcpy(&out, in, in->struct_size < sizeof(T) ? in->struct_size : sizeof(T));
     out.struct_size = sizeof(T);
     return TC_OK;
 }
 
 bool finite3(const float* p);
+
+inline tc_status check_capacity(uint32_t have, uint32_t need, const char* fn, const char* what) {
+    if (have < need)
+        return error(TC_ERROR_CAPACITY_TOO_SMALL, std::string(fn) + ": capacity " + std::to_string(have) + " " + what +
+                                                      " is less than the " + std::to_string(need) + " needed");
+    return TC_OK;
+}
 
 }  // namespace tc::api

@@ -10,6 +10,9 @@
 #include "core/cloth.h"
 #include "core/cloth_state.h"
 #include "core/error.h"
+#include "heat/heat_diffusion.h"
+#include "heat/heat_shrink.h"
+#include "heat/melt.h"
 #include "remesh/cut_mesh.h"
 #include "solver/build_constraints.h"
 #include "solver/pd_step.h"
@@ -61,6 +64,8 @@ ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp, vec3 
     st.pinned.set_zero();
     st.pin_target.set_zero();
     st.force.set_zero();
+    st.temperature.upload(std::vector<float>(V, sp.ambient_temperature));
+    st.shrink.upload(std::vector<float>(V, 1.0f));
     st.faces = make_array(mem, m.faces);
     st.topo = build_topology(ex, V, st.faces.data(), st.face_count);
     st.con = build_constraints(ex, st, sp);
@@ -94,6 +99,7 @@ public:
     // re-recorded only when buffers, dt or parameters change), then one check
     // for divergence, the step's only host sync.
     void step(float dt) override {
+        if (st_.face_count == 0) return;  // everything melted
         const uint32_t n = sp_.substeps ? sp_.substeps : 1;
         const float h = dt / float(n);
         Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
@@ -107,8 +113,45 @@ public:
         pd_check(ex_, st_, scratch_);
         ex_.stamp(9);
         step_seconds_ = ex_.seconds(8, 9);
-        if (sp_.tear_strain > 0.0f) tear();
+        if (heat_on_) heat(dt);
+        if (sp_.tear_strain > 0.0f && st_.face_count) tear();
     }
+
+    // Diffusion and cooling, then shrinking (new rest frames once a face has
+    // shrunk by 1 %), then melting where the isoline has moved.
+    void heat(float dt) {
+        ex_.stamp(12);
+        heat_diffusion(ex_, st_, heat_, HeatSourcesView{heat_sources_.data(), uint32_t(heat_source_count_)}, sp_, dt);
+        if (heat_shrink(ex_, st_, heat_flags_, sp_)) {
+            st_.con = build_constraints(ex_, st_, sp_);
+            ++version_;
+        }
+        if (melt_pending(ex_, st_, heat_flags_, melt_isoline(sp_.melt_temperature), fmaxf(cp_.snap, 1e-3f))) {
+            ClothState out = melt(ex_, st_, sp_, cp_);
+            st_ = std::move(out);
+            ++version_;
+            ++melts_;
+        }
+        ex_.stamp(13);
+        heat_seconds_ = ex_.seconds(12, 13);
+    }
+    uint32_t melts() const override { return melts_; }
+    double last_heat_seconds() const override { return heat_seconds_; }
+
+    void set_heat_sources(const std::vector<HeatSource>& world) override {
+        std::vector<HeatSource> s(world);
+        for (HeatSource& q : s) q.c = q.c - anchor_;
+        Array<HeatSource> a(ex_.memory(), s.size());
+        a.upload(s);
+        heat_sources_ = std::move(a);
+        heat_source_count_ = s.size();
+        heat_on_ = true;
+    }
+    void set_temperatures(const float* in) override {
+        st_.temperature.upload(in, st_.vertex_count);
+        heat_on_ = true;
+    }
+    void read_temperatures(float* out) const override { st_.temperature.download(out, st_.vertex_count); }
 
     // Tears where the stretch passes the threshold, one cut a tear (in the
     // rest shape, the local frame: no anchor shift).
@@ -191,6 +234,8 @@ public:
         s.edge_faces = st_.topo.edge_faces.to_vector();
         s.face_edges = st_.topo.face_edges.to_vector();
         s.mass = st_.con.mass.to_vector();
+        s.temperature = st_.temperature.to_vector();
+        s.shrink = st_.shrink.to_vector();
         return s;
     }
 
@@ -231,6 +276,13 @@ private:
     typename Ex::GraphCache graph_;
     uint64_t version_ = 0;
     uint32_t tears_ = 0;
+    HeatScratch heat_;
+    Array<HeatSource> heat_sources_;
+    size_t heat_source_count_ = 0;
+    Array<uint32_t> heat_flags_;
+    bool heat_on_ = false;
+    uint32_t melts_ = 0;
+    double heat_seconds_ = 0;
 };
 
 }  // namespace tc

@@ -25,7 +25,7 @@ struct ClothSnapshot {
     std::vector<uint32_t> faces, pinned;
     std::vector<vec3> pin_target, force;
     std::vector<uint32_t> edges, edge_faces, face_edges;
-    std::vector<float> mass;
+    std::vector<float> mass, temperature, shrink;
 };
 
 // Seconds spent per phase of the last cut (measured with device events on
@@ -59,6 +59,16 @@ public:
     virtual void unpin(uint32_t vertex) = 0;
     virtual void pull(uint32_t vertex, vec3 force) = 0;
     virtual void set_spheres(const std::vector<Sphere>& spheres) = 0;
+
+    // Heat (see SolverParams): sources replace the previous set; setting
+    // either the sources or the temperatures turns heat on for the cloth.
+    virtual void set_heat_sources(const std::vector<HeatSource>& sources) = 0;
+    virtual void set_temperatures(const float* in) = 0;  // vertex_count() values
+    virtual void read_temperatures(float* out) const = 0;
+    // Melts (remeshes that removed melted faces) made by steps so far, and
+    // the seconds the last step spent on heat (diffusion, shrink, melt).
+    virtual uint32_t melts() const = 0;
+    virtual double last_heat_seconds() const = 0;
 
     // Read-back into host buffers of vertex_count() (or 3 * face_count()) entries.
     virtual void read_positions(vec3* out) const = 0;

@@ -20,7 +20,8 @@ struct Constraints {
     // (row-major 2x2), and the stretch weight (stiffness * rest area).
     Array<float> face_dinv;  // #F by 4
     Array<float> face_weight;
-    Array<float> face_area;  // #F rest areas
+    Array<float> face_area;  // #F rest areas (before any shrink: they carry the mass)
+    Array<float> face_scale; // #F heat shrink factor the frames were built with
     // #E: hinge weights of the bending constraint over the edge's endpoints
     // and its two opposite vertices, the rest curvature vector's length and
     // the weight; boundary edges have weight 0.
@@ -42,6 +43,8 @@ struct VertexAttributes {
     Array<uint32_t> pinned;  // 1 if held at pin_target
     Array<vec3> pin_target;
     Array<vec3> force;  // external force held on each vertex
+    Array<float> temperature;  // degrees (the unit of the desc's temperatures)
+    Array<float> shrink;       // rest-size factor left by heat, (0, 1]; 1 = unshrunk
 
     void allocate(Memory& m, uint32_t n) {
         x = Array<vec3>(m, n);
@@ -51,6 +54,8 @@ struct VertexAttributes {
         pinned = Array<uint32_t>(m, n);
         pin_target = Array<vec3>(m, n);
         force = Array<vec3>(m, n);
+        temperature = Array<float>(m, n);
+        shrink = Array<float>(m, n);
     }
     // The first n vertices of o (same memory space).
     void copy_prefix_from(const VertexAttributes& o, uint32_t n) {
@@ -61,6 +66,8 @@ struct VertexAttributes {
         pinned.copy_from(o.pinned, n);
         pin_target.copy_from(o.pin_target, n);
         force.copy_from(o.force, n);
+        temperature.copy_from(o.temperature, n);
+        shrink.copy_from(o.shrink, n);
     }
 };
 

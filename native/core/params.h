@@ -33,6 +33,20 @@ struct SolverParams {
     // through, perpendicular to it; at most tear_per_step tears a step. 0 = off.
     float tear_strain = 0.0f;
     uint32_t tear_per_step = 1;
+    // Heat (active once a heat source or a temperature field is set): implicit
+    // diffusion over the rest shape, Newton cooling towards the ambient
+    // temperature, shrinking between shrink_temperature and melt_temperature
+    // (down to 1 - shrink_max of the rest size, never undone), and melting
+    // above melt_temperature: the cloth is cut along that isoline and the hot
+    // side removed. The diffusivity is game-scale (heat visibly spreads in
+    // seconds), not a fabric's.
+    float heat_diffusivity = 2e-3f;  // m^2/s
+    float heat_cooling = 0.05f;      // 1/s
+    float ambient_temperature = 20.0f;
+    float shrink_temperature = 120.0f;
+    float melt_temperature = 250.0f;
+    float shrink_max = 0.3f;
+    uint32_t heat_iterations = 8;
 };
 
 struct CutParams {
@@ -45,6 +59,15 @@ constexpr uint32_t kMaxSpheres = 64;
 struct Sphere {
     vec3 c;
     float r;
+};
+
+constexpr uint32_t kMaxHeatSources = 64;
+
+// Heats vertices within r of c by rate * (1 - d^2/r^2)^2 degrees per second.
+struct HeatSource {
+    vec3 c;
+    float r;
+    float rate;
 };
 
 }  // namespace tc

@@ -12,6 +12,7 @@
 
 #include "core/cloth.h"
 #include "core/cloth_state.h"
+#include "core/gather_vertices.h"
 #include "remesh/edge_crossings.h"
 #include "remesh/face_cutinfo.h"
 #include "remesh/knife.h"
@@ -88,27 +89,12 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const uint32_t NV = wm.vertex_count;
     out.vertex_count = NV;
     out.face_count = rm.face_count;
-    out.allocate(mem, NV);
+    gather_vertices(ex, rm, wm.source.data(), NV, out);
     {
-        const uint32_t* src = wm.source.data();
         const uint32_t* orig = wm.is_original.data();
-        const vec3 *rx = rm.x.data(), *rv = rm.v.data(), *rr = rm.rest.data(), *rtg = rm.pin_target.data(),
-                   *rf = rm.force.data();
-        const vec2* ruv = rm.uv.data();
-        const uint32_t* rpin = rm.pinned.data();
-        vec3 *ox = out.x.data(), *ov = out.v.data(), *orr = out.rest.data(), *otg = out.pin_target.data(),
-             *of = out.force.data();
-        vec2* ouv = out.uv.data();
-        uint32_t* opin = out.pinned.data();
+        vec3* of = out.force.data();
         ex.for_each(NV, [=] TC_HD(uint32_t i) {
-            const uint32_t s = src[i];
-            ox[i] = rx[s];
-            ov[i] = rv[s];
-            orr[i] = rr[s];
-            ouv[i] = ruv[s];
-            opin[i] = rpin[s];
-            otg[i] = rtg[s];
-            of[i] = orig[i] ? rf[s] : vec3{0.0f, 0.0f, 0.0f};
+            if (!orig[i]) of[i] = vec3{0.0f, 0.0f, 0.0f};
         });
     }
     out.faces = std::move(wm.faces);

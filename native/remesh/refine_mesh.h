@@ -70,6 +70,10 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
     uint32_t* rpin = r.pinned.data();
     vec3* rtg = r.pin_target.data();
     vec3* rf = r.force.data();
+    float* rT = r.temperature.data();
+    float* rs = r.shrink.data();
+    const float* T = st.temperature.data();
+    const float* S = st.shrink.data();
     const vec3* x = st.x.data();
     const vec3* v = st.v.data();
     const vec3* X = st.rest.data();
@@ -90,6 +94,8 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
         rv[i] = lerp(v[a], v[b], t);
         rr[i] = lerp(X[a], X[b], t);
         ruv[i] = lerp(uv[a], uv[b], t);
+        rT[i] = T[a] + (T[b] - T[a]) * t;
+        rs[i] = S[a] + (S[b] - S[a]) * t;
         rpin[i] = 0;
         rtg[i] = vec3{0.0f, 0.0f, 0.0f};
         rf[i] = vec3{0.0f, 0.0f, 0.0f};
@@ -104,6 +110,8 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
         rv[i] = v[a] * w0 + v[b] * w1 + v[c] * w2;
         rr[i] = X[a] * w0 + X[b] * w1 + X[c] * w2;
         ruv[i] = uv[a] * w0 + uv[b] * w1 + uv[c] * w2;
+        rT[i] = T[a] * w0 + T[b] * w1 + T[c] * w2;
+        rs[i] = S[a] * w0 + S[b] * w1 + S[c] * w2;
         rpin[i] = 0;
         rtg[i] = vec3{0.0f, 0.0f, 0.0f};
         rf[i] = vec3{0.0f, 0.0f, 0.0f};

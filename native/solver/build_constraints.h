@@ -19,6 +19,7 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
     c.face_dinv = Array<float>(mem, 4 * size_t(F));
     c.face_weight = Array<float>(mem, F);
     c.face_area = Array<float>(mem, F);
+    c.face_scale = Array<float>(mem, F);
     c.hinge_k = Array<float>(mem, 4 * size_t(E));
     c.hinge_opposite = Array<uint32_t>(mem, 2 * size_t(E));
     c.hinge_rest = Array<float>(mem, E);
@@ -36,6 +37,7 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
     float* dinv = c.face_dinv.data();
     float* fw = c.face_weight.data();
     float* farea = c.face_area.data();
+    float* fscale = c.face_scale.data();
     float* hk = c.hinge_k.data();
     uint32_t* hopp = c.hinge_opposite.data();
     float* hrest = c.hinge_rest.data();
@@ -44,11 +46,18 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
     float* diag = c.diag.data();
     const float kstretch = p.stretch_stiffness, kbend = p.bend_stiffness, density = p.density;
 
+    // A face shrunk by heat to sc of its size (the mean of its vertices'
+    // factors) has its rest frame scaled by sc; its mass stays.
+    const float* shrink = s.shrink.data();
     ex.for_each(F, [=] TC_HD(uint32_t f) {
-        const float area =
-            triangle_rest_frame(X[faces[3 * f]], X[faces[3 * f + 1]], X[faces[3 * f + 2]], dinv + 4 * f);
+        const uint32_t a = faces[3 * f], b = faces[3 * f + 1], cc = faces[3 * f + 2];
+        const float area = triangle_rest_frame(X[a], X[b], X[cc], dinv + 4 * f);
+        const float sc = (shrink[a] + shrink[b] + shrink[cc]) * (1.0f / 3.0f);
+        if (sc != 1.0f)
+            for (int i = 0; i < 4; ++i) dinv[4 * f + i] /= sc;
         farea[f] = area;
-        fw[f] = kstretch * area;
+        fscale[f] = sc;
+        fw[f] = kstretch * area * sc * sc;
     });
 
     ex.for_each(E, [=] TC_HD(uint32_t e) {

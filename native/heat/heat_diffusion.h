@@ -1,0 +1,105 @@
+// heat_diffusion.h - one backward-Euler step of heat over the cloth's rest
+// shape, per vertex i:
+//   A_i (T_i - T0_i) / dt = D sum_j w_ij (T_j - T_i) + A_i (q_i - c (T_i - T_amb))
+// w_ij the cotangent weights of the rest triangles (clamped at 0, so that the
+// step keeps the maximum principle), A_i the lumped area, q_i the heat
+// sources at the current positions. The system is diagonally dominant, so
+// Jacobi iterations converge for any dt; each vertex gathers over its corners
+// in a fixed order (the same result on every backend and thread count).
+//
+// In:  ClothState (rest, x, faces, corners, con.face_area, temperature),
+//      #S heat sources in the backend's memory.
+// Out: temperature advanced by dt; work arrays in HeatScratch.
+#pragma once
+
+#include "core/cloth_state.h"
+#include "core/params.h"
+
+namespace tc {
+
+struct HeatScratch {
+    Array<float> cot;           // #F by 3: half the clamped cotangent at each corner
+    Array<float> t0, ta, tb;    // #V: the step's start and the Jacobi iterates
+    Array<float> source;        // #V: heat sources' rate at each vertex
+    void ensure(Memory& m, uint32_t V, uint32_t F) {
+        if (cot.size() != 3 * size_t(F)) cot = Array<float>(m, 3 * size_t(F));
+        if (t0.size() != V) {
+            t0 = Array<float>(m, V);
+            ta = Array<float>(m, V);
+            tb = Array<float>(m, V);
+            source = Array<float>(m, V);
+        }
+    }
+};
+
+struct HeatSourcesView {
+    const HeatSource* s = nullptr;  // in the backend's memory
+    uint32_t count = 0;
+};
+
+TC_HD TC_INLINE float half_cot(vec3 apex, vec3 p, vec3 q) {
+    const vec3 a = p - apex, b = q - apex;
+    const float s = length(cross(a, b));
+    const float c = dot(a, b);
+    return s > 0.0f ? fmaxf(0.5f * c / s, 0.0f) : 0.0f;
+}
+
+template <class Ex>
+void heat_diffusion(Ex& ex, ClothState& st, HeatScratch& hs, HeatSourcesView src, const SolverParams& p, float dt) {
+    const uint32_t V = st.vertex_count, F = st.face_count;
+    hs.ensure(ex.memory(), V, F);
+    const vec3* X = st.rest.data();
+    const vec3* x = st.x.data();
+    const uint32_t* faces = st.faces.data();
+    const uint32_t* coff = st.topo.corner_offsets.data();
+    const uint32_t* corners = st.topo.corners.data();
+    const float* farea = st.con.face_area.data();
+    float* cot = hs.cot.data();
+    float* t0 = hs.t0.data();
+    float* q = hs.source.data();
+    float* T = st.temperature.data();
+
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const vec3 a = X[faces[3 * f]], b = X[faces[3 * f + 1]], c = X[faces[3 * f + 2]];
+        cot[3 * f] = half_cot(a, b, c);
+        cot[3 * f + 1] = half_cot(b, c, a);
+        cot[3 * f + 2] = half_cot(c, a, b);
+    });
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        t0[v] = T[v];
+        float rate = 0.0f;
+        for (uint32_t i = 0; i < src.count; ++i) {
+            const HeatSource s = src.s[i];
+            const vec3 d = x[v] - s.c;
+            const float u = dot(d, d) / (s.r * s.r);
+            if (u < 1.0f) rate += s.rate * (1.0f - u) * (1.0f - u);
+        }
+        q[v] = rate;
+    });
+
+    const float D = p.heat_diffusivity, c = p.heat_cooling, amb = p.ambient_temperature, inv_dt = 1.0f / dt;
+    const uint32_t n = p.heat_iterations ? p.heat_iterations : 1;
+    const float* in = t0;
+    for (uint32_t it = 0; it < n; ++it) {
+        // the last iterate lands in the temperature array itself
+        float* out = (it + 1 == n) ? T : ((it & 1u) ? hs.tb.data() : hs.ta.data());
+        ex.for_each(V, [=] TC_HD(uint32_t v) {
+            float area = 0.0f, w = 0.0f, wt = 0.0f;
+            for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
+                const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
+                const uint32_t k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+                area += farea[f] * (1.0f / 3.0f);
+                // the edge to corner k1 is opposite corner k2, and the reverse
+                const float w1 = cot[3 * f + k2], w2 = cot[3 * f + k1];
+                w += w1 + w2;
+                wt += w1 * in[faces[3 * f + k1]] + w2 * in[faces[3 * f + k2]];
+            }
+            const float num = area * (t0[v] * inv_dt + q[v] + c * amb) + D * wt;
+            const float den = area * (inv_dt + c) + D * w;
+            out[v] = den > 0.0f ? num / den : t0[v];
+        });
+        in = out;
+    }
+}
+
+}  // namespace tc

@@ -1,0 +1,109 @@
+// melt.h - melting: the cloth is cut along the isoline T = melt_temperature
+// through its faces (the cut pipeline's refinement, fed with the isoline's
+// edge crossings instead of a knife's) and the hot side is removed, so the
+// melted hole has a smooth rim rather than a jagged one of whole triangles.
+//
+//   melt_pending : one thread per face: does any face lie on the hot side, or
+//                  does the isoline cross one of its edges away from a node?
+//   melt         : isoline crossings (snapped like a knife's) -> face_cutinfo
+//                  -> refine_mesh -> keep the faces whose centre is not hot ->
+//                  keep_faces -> topology and constraints.
+// Vertices that melt away are removed: the survivors keep their order, but
+// indices above the first removed one shift down. The survivors are left at
+// most at the melt temperature (the heat went into melting).
+#pragma once
+
+#include "core/cloth_state.h"
+#include "core/params.h"
+#include "remesh/cut_codes.h"
+#include "remesh/face_cutinfo.h"
+#include "remesh/keep_faces.h"
+#include "remesh/refine_mesh.h"
+#include "solver/build_constraints.h"
+#include "topology/build_topology.h"
+
+namespace tc {
+
+// The isoline is drawn a hair above the melt temperature, so that the rim
+// left at the melt temperature (and rounding around it) never melts again
+// until heat really rises there.
+TC_HD TC_INLINE float melt_isoline(float melt_temperature) {
+    return melt_temperature + 1e-4f * fmaxf(1.0f, fabsf(melt_temperature));
+}
+
+// Where edge a-b crosses the isoline: status (kEdge*) and t from a.
+TC_HD TC_INLINE uint32_t isoline_crossing(float ta, float tb, float tm, float snap, float& t) {
+    t = 0.0f;
+    if ((ta > tm) == (tb > tm)) return kEdgeUncut;
+    t = fminf(fmaxf((tm - ta) / (tb - ta), 0.0f), 1.0f);
+    return t < snap ? kEdgeSnapLo : (t > 1.0f - snap ? kEdgeSnapHi : kEdgeCutPoint);
+}
+
+template <class Ex>
+uint32_t melt_pending(Ex& ex, const ClothState& st, Array<uint32_t>& flags, float tm, float snap) {
+    const uint32_t F = st.face_count;
+    if (F == 0) return 0;
+    if (flags.size() < F) flags = Array<uint32_t>(ex.memory(), F);
+    uint32_t* fl = flags.data();
+    const uint32_t* faces = st.faces.data();
+    const float* T = st.temperature.data();
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
+        bool pending = (T[n[0]] + T[n[1]] + T[n[2]]) * (1.0f / 3.0f) > tm;
+        for (uint32_t k = 0; k < 3; ++k) {
+            // from the lower index, as melt() sees the edge
+            const uint32_t a = n[k] < n[(k + 1) % 3] ? n[k] : n[(k + 1) % 3];
+            const uint32_t b = n[k] ^ n[(k + 1) % 3] ^ a;
+            float u;
+            pending |= isoline_crossing(T[a], T[b], tm, snap, u) == kEdgeCutPoint;
+        }
+        fl[f] = pending ? 1u : 0u;
+    });
+    return ex.reduce_sum(fl, F);
+}
+
+template <class Ex>
+ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutParams& cp) {
+    Memory& mem = ex.memory();
+    const uint32_t F = st.face_count, E = st.topo.edge_count;
+    const float tm = melt_isoline(sp.melt_temperature), rim = sp.melt_temperature, snap = fmaxf(cp.snap, 1e-3f);
+    const float margin = fminf(fmaxf(cp.face_margin, 0.01f), 0.3f);
+
+    Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, size_t(F) + 1);
+    Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
+    uint32_t* es = est.data();
+    float* etp = et.data();
+    const uint32_t* edges = st.topo.edges.data();
+    const float* T = st.temperature.data();
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        float t;
+        es[e] = isoline_crossing(T[edges[2 * e]], T[edges[2 * e + 1]], tm, snap, t);
+        etp[e] = t;
+    });
+    face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), edges, es, etp, st.rest.data(),
+                 SegmentsView{nullptr, nullptr, 0}, margin, code.data(), fbary.data());
+    edge_cut_bits(ex, E, edges, st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(), code.data(),
+                  ebits.data());
+    const CutInfo ci{es, etp, ebits.data(), code.data(), fbary.data()};
+    RefinedMesh rm = refine_mesh(ex, st, ci);
+
+    Array<uint32_t> keep(mem, rm.face_count);
+    uint32_t* kp = keep.data();
+    const uint32_t* rf = rm.faces.data();
+    const float* rT = rm.temperature.data();
+    ex.for_each(rm.face_count, [=] TC_HD(uint32_t f) {
+        const float c = (rT[rf[3 * f]] + rT[rf[3 * f + 1]] + rT[rf[3 * f + 2]]) * (1.0f / 3.0f);
+        kp[f] = c > tm ? 0u : 1u;
+    });
+    ClothState out = keep_faces(ex, rm, rm.vertex_count, rf, rm.face_count, kp);
+    // What is left is at most at the melt temperature: a node kept on the rim
+    // a hair above it would otherwise make the isoline between it and its
+    // neighbours (all within a hair of it) cross their edges anywhere.
+    float* oT = out.temperature.data();
+    ex.for_each(out.vertex_count, [=] TC_HD(uint32_t v) { oT[v] = fminf(oT[v], rim); });
+    out.topo = build_topology(ex, out.vertex_count, out.faces.data(), out.face_count);
+    out.con = build_constraints(ex, out, sp);
+    return out;
+}
+
+}  // namespace tc
