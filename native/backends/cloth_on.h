@@ -126,7 +126,7 @@ public:
             st_.con = build_constraints(ex_, st_, sp_);
             ++version_;
         }
-        if (melt_pending(ex_, st_, heat_flags_, melt_isoline(sp_.melt_temperature), fmaxf(cp_.snap, 1e-3f))) {
+        if (melt_pending(ex_, st_, heat_flags_, melt_isoline(sp_.melt_temperature))) {
             ClothState out = melt(ex_, st_, sp_, cp_);
             st_ = std::move(out);
             ++version_;

@@ -3,9 +3,8 @@
 // edge crossings instead of a knife's) and the hot side is removed, so the
 // melted hole has a smooth rim rather than a jagged one of whole triangles.
 //
-//   melt_pending : one thread per face: does any face lie on the hot side, or
-//                  does the isoline cross one of its edges away from a node?
-//   melt         : isoline crossings (snapped like a knife's) -> face_cutinfo
+//   melt_pending : one thread per face: is any face's centre on the hot side?
+//   melt         : isoline crossings (snapped, see kMeltSnap) -> face_cutinfo
 //                  -> refine_mesh -> keep the faces whose centre is not hot ->
 //                  keep_faces -> topology and constraints.
 // Vertices that melt away are removed: the survivors keep their order, but
@@ -39,8 +38,11 @@ TC_HD TC_INLINE uint32_t isoline_crossing(float ta, float tb, float tm, float sn
     return t < snap ? kEdgeSnapLo : (t > 1.0f - snap ? kEdgeSnapHi : kEdgeCutPoint);
 }
 
+// A melt is due once some face's centre has passed the isoline. (Remeshing
+// whenever the isoline crossed an edge anywhere would slice the rim faces
+// again every frame as the heat creeps on, and grow the mesh without end.)
 template <class Ex>
-uint32_t melt_pending(Ex& ex, const ClothState& st, Array<uint32_t>& flags, float tm, float snap) {
+uint32_t melt_pending(Ex& ex, const ClothState& st, Array<uint32_t>& flags, float tm) {
     const uint32_t F = st.face_count;
     if (F == 0) return 0;
     if (flags.size() < F) flags = Array<uint32_t>(ex.memory(), F);
@@ -48,25 +50,23 @@ uint32_t melt_pending(Ex& ex, const ClothState& st, Array<uint32_t>& flags, floa
     const uint32_t* faces = st.faces.data();
     const float* T = st.temperature.data();
     ex.for_each(F, [=] TC_HD(uint32_t f) {
-        const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
-        bool pending = (T[n[0]] + T[n[1]] + T[n[2]]) * (1.0f / 3.0f) > tm;
-        for (uint32_t k = 0; k < 3; ++k) {
-            // from the lower index, as melt() sees the edge
-            const uint32_t a = n[k] < n[(k + 1) % 3] ? n[k] : n[(k + 1) % 3];
-            const uint32_t b = n[k] ^ n[(k + 1) % 3] ^ a;
-            float u;
-            pending |= isoline_crossing(T[a], T[b], tm, snap, u) == kEdgeCutPoint;
-        }
-        fl[f] = pending ? 1u : 0u;
+        fl[f] = (T[faces[3 * f]] + T[faces[3 * f + 1]] + T[faces[3 * f + 2]]) * (1.0f / 3.0f) > tm ? 1u : 0u;
     });
     return ex.reduce_sum(fl, F);
 }
+
+// Crossings of the isoline within this fraction of a node pass through the
+// node. Coarser than a knife's default 0.1: each melt refines the rim, and
+// measured on a 24 x 24 cloth melted for a second, 0.1 left 2.6 times the
+// vertices it started with, 0.25 1.3 times, for a rim a quarter of an edge
+// from the isoline at most.
+constexpr float kMeltSnap = 0.25f;
 
 template <class Ex>
 ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutParams& cp) {
     Memory& mem = ex.memory();
     const uint32_t F = st.face_count, E = st.topo.edge_count;
-    const float tm = melt_isoline(sp.melt_temperature), rim = sp.melt_temperature, snap = fmaxf(cp.snap, 1e-3f);
+    const float tm = melt_isoline(sp.melt_temperature), rim = sp.melt_temperature, snap = fmaxf(cp.snap, kMeltSnap);
     const float margin = fminf(fmaxf(cp.face_margin, 0.01f), 0.3f);
 
     Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, size_t(F) + 1);

@@ -16,6 +16,7 @@ add_executable(capi_tests
   test_step.cpp
   test_pins.cpp
   test_colliders.cpp
+  test_heat.cpp
   test_readback.cpp
   test_cut.cpp)
 target_include_directories(capi_tests PRIVATE ${TC_CATCH2_DIR})

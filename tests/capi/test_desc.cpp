@@ -59,8 +59,20 @@ std::vector<BadDesc> bad_descs() {
         {"tear_per_step 65", "tear_per_step", [](tc_cloth_desc& d) { d.tear_per_step = 65; },
          TC_ERROR_INVALID_ARGUMENT},
         {"struct_size 0", nullptr, [](tc_cloth_desc& d) { d.struct_size = 0; }, TC_ERROR_STRUCT_SIZE},
-        {"struct_size too small", nullptr,
-         [](tc_cloth_desc& d) { d.struct_size = uint32_t(sizeof(tc_cloth_desc) - 4); }, TC_ERROR_STRUCT_SIZE},
+        {"struct_size below version 1.0's", nullptr,
+         [](tc_cloth_desc& d) { d.struct_size = TC_CLOTH_DESC_SIZE_1_0 - 4; }, TC_ERROR_STRUCT_SIZE},
+        {"heat_diffusivity < 0", "heat_diffusivity", [](tc_cloth_desc& d) { d.heat_diffusivity = -1e-3f; },
+         TC_ERROR_INVALID_ARGUMENT},
+        {"heat_cooling < 0", "heat_cooling", [](tc_cloth_desc& d) { d.heat_cooling = -0.1f; },
+         TC_ERROR_INVALID_ARGUMENT},
+        {"melt_temperature at shrink_temperature", "melt_temperature",
+         [](tc_cloth_desc& d) { d.melt_temperature = d.shrink_temperature; }, TC_ERROR_INVALID_ARGUMENT},
+        {"shrink_max > 0.9", "shrink_max", [](tc_cloth_desc& d) { d.shrink_max = 0.95f; }, TC_ERROR_INVALID_ARGUMENT},
+        {"shrink_max < 0", "shrink_max", [](tc_cloth_desc& d) { d.shrink_max = -0.1f; }, TC_ERROR_INVALID_ARGUMENT},
+        {"heat_iterations 0", "heat_iterations", [](tc_cloth_desc& d) { d.heat_iterations = 0; },
+         TC_ERROR_INVALID_ARGUMENT},
+        {"heat_iterations 65", "heat_iterations", [](tc_cloth_desc& d) { d.heat_iterations = 65; },
+         TC_ERROR_INVALID_ARGUMENT},
     };
     // a NaN or an infinity in every float field
     struct FloatField {
@@ -86,6 +98,12 @@ std::vector<BadDesc> bad_descs() {
         {"cut_snap", [](tc_cloth_desc& d) { return &d.cut_snap; }},
         {"cut_face_margin", [](tc_cloth_desc& d) { return &d.cut_face_margin; }},
         {"tear_strain", [](tc_cloth_desc& d) { return &d.tear_strain; }},
+        {"heat_diffusivity", [](tc_cloth_desc& d) { return &d.heat_diffusivity; }},
+        {"heat_cooling", [](tc_cloth_desc& d) { return &d.heat_cooling; }},
+        {"ambient_temperature", [](tc_cloth_desc& d) { return &d.ambient_temperature; }},
+        {"shrink_temperature", [](tc_cloth_desc& d) { return &d.shrink_temperature; }},
+        {"melt_temperature", [](tc_cloth_desc& d) { return &d.melt_temperature; }},
+        {"shrink_max", [](tc_cloth_desc& d) { return &d.shrink_max; }},
     };
     static std::vector<std::string> names;  // keeps the c_str()s alive
     names.clear();
