@@ -19,7 +19,7 @@ def test_version_is_the_headers():
     v = tc.version()
     assert isinstance(v, tuple) and len(v) == 3
     assert all(isinstance(p, int) and p >= 0 for p in v)
-    assert v == tc.HEADER_VERSION == (1, 0, 0)
+    assert v == tc.HEADER_VERSION == (1, 1, 0)
 
 
 def test_constants_match_the_header():
@@ -35,7 +35,9 @@ def test_cloth_desc_defaults_are_the_documented_ones():
     expected = dict(density=0.2, stretch_stiffness=2000, bend_stiffness=0.002, strain_min=1.0, strain_max=1.0,
                     damping=0.1, substeps=10, iterations=8, chebyshev_rho=0.8, chebyshev_delay=5,
                     relaxation=1.0, ground_enabled=0, ground_height=0.0, friction=0.3, collision_margin=0.005,
-                    max_speed=1000, cut_snap=0.1, cut_face_margin=0.1, tear_strain=0.0, tear_per_step=1)
+                    max_speed=1000, cut_snap=0.1, cut_face_margin=0.1, tear_strain=0.0, tear_per_step=1,
+                    heat_diffusivity=0.002, heat_cooling=0.05, ambient_temperature=20.0, shrink_temperature=120.0,
+                    melt_temperature=250.0, shrink_max=0.3, heat_iterations=8)
     for k, v in expected.items():
         assert d[k] == pytest.approx(v, rel=1e-6), k
     assert d["gravity"] == pytest.approx((0.0, -9.81, 0.0))
