@@ -231,6 +231,39 @@ struct Bench {
                            {"frame_with_tear", summary_json(st)}});
     }
 
+    // Paper scene 19: a heat source under the hanging cloth; heat diffuses,
+    // the cloth shrinks and melts through. Timed on the host clock (a melt
+    // remeshes inside the step); the heat phase's device time is reported
+    // on its own.
+    void scene19(const std::string& file, const std::string& label) {
+        tc::HostMesh m;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) return;
+        auto c = curtain(m);
+        const tc::vec3 centre{0.5f, 0.35f, 0.0f};
+        c->set_heat_sources({tc::HeatSource{centre, 0.25f, 1500.0f}});
+        std::vector<double> plain, melted, heat;
+        for (int f = 0; f < opt.frames; ++f) {
+            const uint32_t m0 = c->melts();
+            const auto w0 = std::chrono::steady_clock::now();
+            c->step(1.0f / 60.0f);
+            const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+            (c->melts() > m0 ? melted : plain).push_back(w);
+            heat.push_back(c->last_heat_seconds());
+        }
+        const Summary sp = tcb::summarize(plain), sm = tcb::summarize(melted), sh = tcb::summarize(heat);
+        std::printf("%-6s %-22s %9u %10.3f %10s %10.3f %10s %8s  (%u melts, %u faces now, heat %.3f ms)\n",
+                    name.c_str(), label.c_str(), uint32_t(m.faces.size() / 3), sp.median * 1e3, "-",
+                    sm.median * 1e3, "-", "-", c->melts(), c->face_count(), sh.median * 1e3);
+        out.push_back(json{{"backend", name},
+                           {"scene", label},
+                           {"faces", uint32_t(m.faces.size() / 3)},
+                           {"faces_after", c->face_count()},
+                           {"melts", c->melts()},
+                           {"frame_without_melt", summary_json(sp)},
+                           {"frame_with_melt", summary_json(sm)},
+                           {"heat_phase", summary_json(sh)}});
+    }
+
     void sweep(uint32_t max_faces) {
         for (uint32_t target : {10000u, 40000u, 160000u, 640000u, 1000000u, 2000000u}) {
             if (target > max_faces) break;
@@ -318,6 +351,8 @@ int main(int argc, char** argv) {
             bench.scene17("cloth_38298.obj");
             bench.scene18("cloth_2822.obj", "18a pull tear");
             bench.scene18("cloth_9022.obj", "18b pull tear");
+            bench.scene19("cloth_2822.obj", "19a heat melt");
+            bench.scene19("cloth_9022.obj", "19b heat melt");
             bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
             all[b] = json{{"device", bench.be->device_name()},
                           {"copy_bandwidth_GBps", bench.bandwidth * 1e-9},
