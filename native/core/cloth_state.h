@@ -32,6 +32,15 @@ struct Constraints {
     // #V: lumped mass and the constraint part of the (l1) Jacobi diagonal.
     Array<float> mass;
     Array<float> diag;
+    // Where each element writes its force terms so that every vertex finds
+    // its own in one contiguous run (a gather with no index chains):
+    // #F by 3: corner c's place in the vertex-ordered corner list;
+    // #V + 1 offsets into the vertex-ordered list of hinge terms, and #E by 4:
+    // each hinge vertex slot's place in it (kNone where the hinge has no weight).
+    Array<uint32_t> corner_slot;
+    Array<uint32_t> hinge_offsets;
+    Array<uint32_t> hinge_slot;
+    uint32_t hinge_terms = 0;
 };
 
 // The per-vertex arrays, shared by the cloth's state and a cut's refined mesh.

@@ -1,7 +1,9 @@
 // build_constraints.h - projective-dynamics constraint data of a ClothState
 // from its rest shape and topology: per-face stretch frames, per-edge bending
-// hinges, per-vertex lumped masses and the Jacobi diagonal. Cheap (one pass
-// over faces, edges and vertices), so it is simply redone after every cut.
+// hinges, per-vertex lumped masses and the Jacobi diagonal, and where the
+// step's element kernels leave their force terms for the vertices to gather.
+// Cheap (a few passes over faces, edges and vertices), so it is simply redone
+// after every cut.
 #pragma once
 
 #include "core/cloth_state.h"
@@ -118,6 +120,41 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
         }
         mass[v] = m;
         diag[v] = d;
+    });
+
+    // The gather layout of the step (cloth_state.h): corners are already
+    // listed per vertex; hinge terms are numbered per vertex in its corner
+    // order (count, scan, fill), so the layout is the same on every backend.
+    c.corner_slot = Array<uint32_t>(mem, 3 * size_t(F));
+    c.hinge_offsets = Array<uint32_t>(mem, size_t(V) + 1);
+    c.hinge_slot = Array<uint32_t>(mem, 4 * size_t(E));
+    uint32_t* cslot = c.corner_slot.data();
+    uint32_t* hoff = c.hinge_offsets.data();
+    uint32_t* hslot = c.hinge_slot.data();
+    ex.for_each(V + 1, [=] TC_HD(uint32_t v) {
+        uint32_t n = 0;
+        if (v < V)
+            for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
+                cslot[corners[i]] = i;
+                const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
+                for (uint32_t j = 0; j < 3; ++j) {
+                    uint32_t e, slot;
+                    if (hinge_of_corner(fe, ef, edges, f, k, j, v, e, slot) && hw[e] != 0.0f) ++n;
+                }
+            }
+        hoff[v] = n;
+    });
+    c.hinge_terms = ex.exclusive_scan(hoff, hoff, V + 1);
+    ex.for_each(4 * E, [=] TC_HD(uint32_t i) { hslot[i] = kNone; });
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        uint32_t n = hoff[v];
+        for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
+            const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
+            for (uint32_t j = 0; j < 3; ++j) {
+                uint32_t e, slot;
+                if (hinge_of_corner(fe, ef, edges, f, k, j, v, e, slot) && hw[e] != 0.0f) hslot[4 * e + slot] = n++;
+            }
+        }
     });
     return c;
 }

@@ -1,19 +1,20 @@
 // pd_step.h - one projective-dynamics time step (Bouaziz et al. 2014) solved by
 // Jacobi iterations with Chebyshev semi-iterative acceleration (Wang 2015).
 //
-// Each iteration is three element passes over the current iterate:
-//   faces  : stretch residual R_f = P(F_f) - F_f, P clamping singular values
-//   edges  : bending residual h_e = p(q_e) - q_e of the hinge's curvature q_e
-//   vertices: gather, Jacobi update x + r / diag, Chebyshev blend, colliders
-// Vertices gather from their own corners in a fixed order, so the result does
-// not depend on thread count or backend. Pinned vertices are held exactly.
+// Each iteration is two launches over the current iterate:
+//   faces + edges: the force terms w_f (P(F_f) - F_f) G_k of stretch (P clamps
+//            singular values) and w_e K_k (p(q_e) - q_e) of bending, each
+//            written where its vertex will find it (Constraints::*_slot)
+//   vertices: sum its terms in one contiguous run, Jacobi update
+//            x + r / diag, Chebyshev blend, colliders
+// Each vertex sums its terms in a fixed order, so the result does not depend
+// on thread count or backend. Pinned vertices are held exactly.
 #pragma once
 
 #include "core/cloth_state.h"
 #include "core/error.h"
 #include "core/params.h"
 #include "solver/element_math.h"
-#include "solver/hinge_incidence.h"
 
 namespace tc {
 
@@ -21,10 +22,10 @@ namespace tc {
 struct StepScratch {
     Array<vec3> s, x0, xa, xb, xc;    // inertial target, substep start, Chebyshev iterates
     Array<vec3> x_frame, v_frame;     // the state before the frame, for a rollback
-    Array<float> face_res;   // #F by 6
-    Array<float> hinge_res;  // #E by 3
-    Array<uint32_t> bad;     // #V divergence flags
-    void ensure(Memory& m, uint32_t V, uint32_t F, uint32_t E) {
+    Array<vec3> corner_force;  // #F by 3, in vertex order (Constraints::corner_slot)
+    Array<vec3> hinge_force;   // #hinge terms, in vertex order (Constraints::hinge_slot)
+    Array<uint32_t> bad;       // #V divergence flags
+    void ensure(Memory& m, uint32_t V, uint32_t F, uint32_t H) {
         if (s.size() != V) {
             s = Array<vec3>(m, V);
             x0 = Array<vec3>(m, V);
@@ -35,8 +36,8 @@ struct StepScratch {
             xc = Array<vec3>(m, V);
             bad = Array<uint32_t>(m, V);
         }
-        if (face_res.size() != 6 * size_t(F)) face_res = Array<float>(m, 6 * size_t(F));
-        if (hinge_res.size() != 3 * size_t(E)) hinge_res = Array<float>(m, 3 * size_t(E));
+        if (corner_force.size() != 3 * size_t(F)) corner_force = Array<vec3>(m, 3 * size_t(F));
+        if (hinge_force.size() != H) hinge_force = Array<vec3>(m, H);
     }
 };
 
@@ -82,10 +83,10 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
     const vec3* force = st.force.data();
     const uint32_t* faces = st.faces.data();
     const uint32_t* edges = st.topo.edges.data();
-    const uint32_t* ef = st.topo.edge_faces.data();
-    const uint32_t* fe = st.topo.face_edges.data();
     const uint32_t* coff = st.topo.corner_offsets.data();
-    const uint32_t* corners = st.topo.corners.data();
+    const uint32_t* cslot = st.con.corner_slot.data();
+    const uint32_t* hoff = st.con.hinge_offsets.data();
+    const uint32_t* hslot = st.con.hinge_slot.data();
     const float* dinv = st.con.face_dinv.data();
     const float* fw = st.con.face_weight.data();
     const float* hk = st.con.hinge_k.data();
@@ -96,8 +97,8 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
     const float* diag = st.con.diag.data();
     vec3* s = w.s.data();
     vec3* x0 = w.x0.data();
-    float* fres = w.face_res.data();
-    float* hres = w.hinge_res.data();
+    vec3* cforce = w.corner_force.data();
+    vec3* hforce = w.hinge_force.data();
     uint32_t* bad = w.bad.data();
     vec3* prev = w.xa.data();
     vec3* cur = w.xb.data();
@@ -124,8 +125,9 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
         omega = chebyshev_omega(k, p.chebyshev_delay, p.chebyshev_rho, omega);
         const float om = omega, gamma = p.relaxation;
         const vec3* xc = cur;
-        // stretch residuals of the faces and bending residuals of the edges,
-        // in one launch: threads [0, F) take faces, [F, F + E) edges
+        // Force terms of the faces (stretch) and edges (bending) in one
+        // launch, threads [0, F) faces and [F, F + E) edges, each written to
+        // the place its vertex gathers it from.
         ex.for_each(F + E, [=] TC_HD(uint32_t id) {
             if (id < F) {
                 const uint32_t f = id;
@@ -135,29 +137,20 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
                 vec3 c0, c1, p0, p1;
                 deformation(xs, G, c0, c1);
                 project_strain(c0, c1, p.strain_min, p.strain_max, p0, p1);
-                float* r = fres + 6 * f;
-                r[0] = p0.x - c0.x;
-                r[1] = p0.y - c0.y;
-                r[2] = p0.z - c0.z;
-                r[3] = p1.x - c1.x;
-                r[4] = p1.y - c1.y;
-                r[5] = p1.z - c1.z;
+                const vec3 r0 = (p0 - c0) * fw[f], r1 = (p1 - c1) * fw[f];
+                for (uint32_t k = 0; k < 3; ++k) cforce[cslot[3 * f + k]] = r0 * G[k].x + r1 * G[k].y;
                 return;
             }
             const uint32_t e = id - F;
-            float* h = hres + 3 * e;
-            if (hw[e] == 0.0f) {
-                h[0] = h[1] = h[2] = 0.0f;
-                return;
-            }
-            const vec3 q = xc[edges[2 * e]] * hk[4 * e] + xc[edges[2 * e + 1]] * hk[4 * e + 1] +
-                           xc[hopp[2 * e]] * hk[4 * e + 2] + xc[hopp[2 * e + 1]] * hk[4 * e + 3];
+            if (hw[e] == 0.0f) return;  // a boundary edge: no terms
+            const uint32_t hv[4] = {edges[2 * e], edges[2 * e + 1], hopp[2 * e], hopp[2 * e + 1]};
+            const vec3 q = xc[hv[0]] * hk[4 * e] + xc[hv[1]] * hk[4 * e + 1] + xc[hv[2]] * hk[4 * e + 2] +
+                           xc[hv[3]] * hk[4 * e + 3];
             const float l = length(q);
             // keep the rest curvature's length, along the current direction
-            const vec3 pr = l > 1e-12f ? q * (hrest[e] / l) : q;
-            h[0] = pr.x - q.x;
-            h[1] = pr.y - q.y;
-            h[2] = pr.z - q.z;
+            const vec3 h = (l > 1e-12f ? q * (hrest[e] / l) : q) - q;
+            for (uint32_t k = 0; k < 4; ++k)
+                if (hslot[4 * e + k] != kNone) hforce[hslot[4 * e + k]] = h * (hw[e] * hk[4 * e + k]);
         });
         const vec3* xp = prev;
         vec3* xn = next;
@@ -168,22 +161,8 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
             }
             const float mi = mass[i] * inv_dt2;
             vec3 r = (s[i] - xc[i]) * mi;
-            for (uint32_t n = coff[i]; n < coff[i + 1]; ++n) {
-                const uint32_t c = corners[n], f = c / 3, kk = c % 3;
-                vec2 G[3];
-                triangle_gradients(dinv + 4 * f, G);
-                const float* R = fres + 6 * f;
-                const float wf = fw[f];
-                r += vec3{R[0] * G[kk].x + R[3] * G[kk].y, R[1] * G[kk].x + R[4] * G[kk].y,
-                          R[2] * G[kk].x + R[5] * G[kk].y} *
-                     wf;
-                for (uint32_t j = 0; j < 3; ++j) {
-                    uint32_t e, slot;
-                    if (!hinge_of_corner(fe, ef, edges, f, kk, j, i, e, slot) || hw[e] == 0.0f) continue;
-                    const float* h = hres + 3 * e;
-                    r += vec3{h[0], h[1], h[2]} * (hw[e] * hk[4 * e + slot]);
-                }
-            }
+            for (uint32_t n = coff[i]; n < coff[i + 1]; ++n) r += cforce[n];
+            for (uint32_t n = hoff[i]; n < hoff[i + 1]; ++n) r += hforce[n];
             const float d = mi + diag[i];
             const vec3 jac = d > 0.0f ? xc[i] + r * (1.0f / d) : xc[i];
             const vec3 blended = (jac - xc[i]) * (om * gamma) + (xc[i] - xp[i]) * om + xp[i];
@@ -228,7 +207,7 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
 // divergence flags.
 template <class Ex>
 void pd_begin(Ex& ex, ClothState& st, StepScratch& w) {
-    w.ensure(ex.memory(), st.vertex_count, st.face_count, st.topo.edge_count);
+    w.ensure(ex.memory(), st.vertex_count, st.face_count, st.con.hinge_terms);
     w.x_frame.copy_from(st.x, st.vertex_count);
     w.v_frame.copy_from(st.v, st.vertex_count);
     w.bad.set_zero();
