@@ -67,7 +67,7 @@ ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp, vec3 
     st.temperature.upload(std::vector<float>(V, sp.ambient_temperature));
     st.shrink.upload(std::vector<float>(V, 1.0f));
     st.faces = make_array(mem, m.faces);
-    st.topo = build_topology(ex, V, st.faces.data(), st.face_count);
+    st.topo = build_topology(ex, V, st.faces.data(), st.face_count, false);  // validated on the host
     st.con = build_constraints(ex, st, sp);
     return st;
 }

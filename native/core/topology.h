@@ -26,7 +26,7 @@ struct Topology {
     // #F by 3: the edge opposite each corner.
     Array<uint32_t> face_edges;
     // Number of edges shared by more than two faces, or by two faces that
-    // wind it the same way (0 for a valid cloth).
+    // wind it the same way (0 for a valid cloth; counted only when asked).
     uint32_t bad_edges = 0;
 };
 

@@ -86,6 +86,9 @@ public:
     }
 
     // out[i] = sum of in[0..i); returns the total. in and out may be the same.
+    // The same without reading the total back (it costs nothing here; on the
+    // GPU it saves a host sync where the caller knows or does not need it).
+    void exclusive_scan_no_total(const uint32_t* in, uint32_t* out, uint32_t n) { exclusive_scan(in, out, n); }
     uint32_t exclusive_scan(const uint32_t* in, uint32_t* out, uint32_t n) {
         if (n == 0) return 0;
         launches_ += 2;

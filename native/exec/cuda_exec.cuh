@@ -169,6 +169,15 @@ public:
         return read(s + 1);
     }
 
+    // The same without reading the total back: no host sync.
+    void exclusive_scan_no_total(const uint32_t* in, uint32_t* out, uint32_t n) {
+        if (n == 0) return;
+        size_t bytes = 0;
+        TC_CUDA(cub::DeviceScan::ExclusiveSum(nullptr, bytes, in, out, n, stream_));
+        TC_CUDA(cub::DeviceScan::ExclusiveSum(scratch(bytes), bytes, in, out, n, stream_));
+        launches_ += 2;
+    }
+
     uint32_t reduce_max(const uint32_t* in, uint32_t n) {
         if (n == 0) return 0;
         uint32_t* s = scalars();

@@ -101,7 +101,7 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
     // neighbours (all within a hair of it) cross their edges anywhere.
     float* oT = out.temperature.data();
     ex.for_each(out.vertex_count, [=] TC_HD(uint32_t v) { oT[v] = fminf(oT[v], rim); });
-    out.topo = build_topology(ex, out.vertex_count, out.faces.data(), out.face_count);
+    out.topo = build_topology(ex, out.vertex_count, out.faces.data(), out.face_count, false);
     out.con = build_constraints(ex, out, sp);
     return out;
 }

@@ -36,10 +36,18 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     CutResult res;
     ex.stamp(0);
 
-    Array<vec3> ka = make_array(mem, knife.a), kb = make_array(mem, knife.b);
+    // the knife in one upload: ribbon a, ribbon b, inner segments p, q
     std::vector<vec3> hp, hq;
     knife_inner_segments(knife, hp, hq);
-    Array<vec3> sp_arr = make_array(mem, hp), sq_arr = make_array(mem, hq);
+    std::vector<vec3> packed(knife.a);
+    packed.insert(packed.end(), knife.b.begin(), knife.b.end());
+    packed.insert(packed.end(), hp.begin(), hp.end());
+    packed.insert(packed.end(), hq.begin(), hq.end());
+    Array<vec3> knife_arr = make_array(mem, packed);
+    const vec3* ka = knife_arr.data();
+    const vec3* kb = ka + knife.a.size();
+    const vec3* ksp = kb + knife.b.size();
+    const vec3* ksq = ksp + hp.size();
     const vec3* pos = rest_space ? st.rest.data() : st.x.data();
     // Below a hair's breadth a crossing must snap, or it would make a
     // zero-length edge; the face margin likewise keeps face CutPoints inside.
@@ -48,11 +56,11 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
 
     Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, F + 1);
     Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
-    edge_crossings(ex, E, st.topo.edges.data(), pos, KnifeView{ka.data(), kb.data(), knife.size()}, snap, est.data(),
+    edge_crossings(ex, E, st.topo.edges.data(), pos, KnifeView{ka, kb, knife.size()}, snap, est.data(),
                    et.data());
     ex.stamp(1);
     face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), est.data(), et.data(), pos,
-                 SegmentsView{sp_arr.data(), sq_arr.data(), static_cast<uint32_t>(hp.size())}, margin, code.data(),
+                 SegmentsView{ksp, ksq, static_cast<uint32_t>(hp.size())}, margin, code.data(),
                  fbary.data());
     edge_cut_bits(ex, E, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(),
                   code.data(), ebits.data());
@@ -78,7 +86,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
     RefinedMesh rm = refine_mesh(ex, st, ci);
     ex.stamp(3);
-    Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count);
+    Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
     ex.stamp(4);
     WedgeMap wm = node_wedges(ex, V, rm, rt);
     ex.stamp(5);
@@ -99,7 +107,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     }
     out.faces = std::move(wm.faces);
     ex.stamp(6);
-    out.topo = build_topology(ex, NV, out.faces.data(), out.face_count);
+    out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
     out.con = build_constraints(ex, out, sp);
     ex.stamp(7);
 

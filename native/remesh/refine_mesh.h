@@ -28,6 +28,11 @@ struct CutInfo {
     const float* face_bary;       // #F by 3
 };
 
+// New edge CutPoints, face CutPoints and sub-faces.
+struct RefineTotals {
+    uint32_t ecp, fcp, sub;
+};
+
 template <class Ex>
 RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
     Memory& mem = ex.memory();
@@ -49,9 +54,16 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
         fcp_i[f] = FaceCode::face_cp(code[f]) ? 1u : 0u;
         sub_i[f] = s.count;
     });
-    const uint32_t n_ecp = ex.exclusive_scan(ecp_i, ecp_i, E + 1);
-    const uint32_t n_fcp = ex.exclusive_scan(fcp_i, fcp_i, F + 1);
-    const uint32_t n_sub = ex.exclusive_scan(sub_i, sub_i, F + 1);
+    // the counts' last entries are 0, so each total lands in the scan's last
+    // entry; the three come back in one read (one host sync, not three)
+    ex.exclusive_scan_no_total(ecp_i, ecp_i, E + 1);
+    ex.exclusive_scan_no_total(fcp_i, fcp_i, F + 1);
+    ex.exclusive_scan_no_total(sub_i, sub_i, F + 1);
+    Array<RefineTotals> totals(mem, 1);
+    RefineTotals* tot = totals.data();
+    ex.for_each(1, [=] TC_HD(uint32_t) { *tot = RefineTotals{ecp_i[E], fcp_i[F], sub_i[F]}; });
+    const RefineTotals t = ex.read(tot);
+    const uint32_t n_ecp = t.ecp, n_fcp = t.fcp, n_sub = t.sub;
     ex.stamp(10);  // counts and scans done (phase timing, see cut_mesh)
 
     RefinedMesh r;

@@ -28,7 +28,8 @@ TC_HD TC_INLINE void insertion_sort(uint32_t* a, uint32_t n) {
 }  // namespace topo_detail
 
 template <class Ex>
-Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count) {
+Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count,
+                        bool count_bad_edges = true) {
     Memory& mem = ex.memory();
     Topology t;
     t.vertex_count = vertex_count;
@@ -48,7 +49,7 @@ Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, ui
 
     cursor.set_zero();
     ex.for_each(C, [=] TC_HD(uint32_t c) { atomic_add(&cur[faces[c]], 1u); });
-    ex.exclusive_scan(cur, off, V + 1);  // cur[V] is 0, so off[V] = C
+    ex.exclusive_scan_no_total(cur, off, V + 1);  // cur[V] is 0, so off[V] = C
     t.corner_offsets.memory()->within(cur, off, (V + 1) * sizeof(uint32_t));
     ex.for_each(C, [=] TC_HD(uint32_t c) { corners[atomic_add(&cur[faces[c]], 1u)] = c; });
 
@@ -137,7 +138,8 @@ Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, ui
         }
         fe[c] = lo;
     });
-    t.bad_edges = ex.reduce_sum(bad, V);
+    // a host sync: remeshes, valid by construction, skip it
+    if (count_bad_edges) t.bad_edges = ex.reduce_sum(bad, V);
     return t;
 }
 
