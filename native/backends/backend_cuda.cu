@@ -3,8 +3,9 @@
 
 #include <string>
 
-#include "backends/cloth_on.h"
 #include "exec/cuda_exec.cuh"
+#include "solver/pd_frame_persistent.cuh"  // before cloth_on.h: its frame kernel overload
+#include "backends/cloth_on.h"
 
 namespace tc {
 

@@ -95,9 +95,11 @@ public:
     const SolverParams& params() const override { return sp_; }
     void set_cut_params(const CutParams& p) override { cp_ = p; }
 
-    // A frame: its substeps run as one recorded sequence (one CUDA graph,
-    // re-recorded only when buffers, dt or parameters change), then one check
-    // for divergence, the step's only host sync.
+    // A frame: its substeps run as one kernel where the backend has one for
+    // a cloth of this size (pd_frame_persistent), else as one recorded
+    // sequence of launches (one CUDA graph, re-recorded only when buffers, dt
+    // or parameters change); then one check for divergence, the step's only
+    // host sync.
     void step(float dt) override {
         if (st_.face_count == 0) return;  // everything melted
         const uint32_t n = sp_.substeps ? sp_.substeps : 1;
@@ -107,9 +109,10 @@ public:
         local.ground_height -= anchor_.y;
         ex_.stamp(8);
         pd_begin(ex_, st_, scratch_);
-        ex_.run_graph(graph_, graph_key(h), [&] {
-            for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col);
-        });
+        if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col))
+            ex_.run_graph(graph_, graph_key(h), [&] {
+                for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col);
+            });
         pd_check(ex_, st_, scratch_);
         ex_.stamp(9);
         step_seconds_ = ex_.seconds(8, 9);

@@ -142,6 +142,7 @@ public:
     Memory& memory() { return mem_; }
     const Memory& memory() const { return mem_; }
     uint64_t launches() const { return launches_; }
+    void count_launch() { ++launches_; }
     cudaStream_t stream() const { return stream_; }
     int device() const { return device_; }
     void activate() { TC_CUDA(cudaSetDevice(device_)); }

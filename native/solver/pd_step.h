@@ -62,145 +62,201 @@ TC_HD TC_INLINE vec3 collide(vec3 x, const SolverParams& p, const Colliders& col
 }
 
 // Chebyshev weight of iteration k (0-based) given the previous one.
-inline float chebyshev_omega(uint32_t k, uint32_t delay, float rho, float prev) {
+TC_HD TC_INLINE float chebyshev_omega(uint32_t k, uint32_t delay, float rho, float prev) {
     if (rho <= 0.0f || k < delay) return 1.0f;
     if (k == delay) return 2.0f / (2.0f - rho * rho);
     return 4.0f / (4.0f - rho * rho * prev);
 }
 
-// One substep of dt. Vertices whose position turns non-finite or whose speed
-// passes p.max_speed are flagged in w.bad (which the caller clears and checks
-// once per frame: see pd_check). Launches only kernels, so that a whole frame
-// of substeps can be captured as one CUDA graph. w.ensure() must have run.
+// Everything a substep's element functions read and write, by value (it is
+// passed to kernels whole).
+struct SubstepView {
+    vec3 *x, *v;
+    const uint32_t* pinned;
+    const vec3 *target, *force;
+    const uint32_t *faces, *edges, *coff, *cslot, *hoff, *hslot, *hopp;
+    const float *dinv, *fw, *hk, *hrest, *hw, *mass, *diag;
+    vec3 *s, *x0, *cforce, *hforce;
+    vec3* buf[3];  // the Chebyshev iterates, rotated (see iterate_buffers)
+    uint32_t* bad;
+    uint32_t V, F, E;
+    SolverParams p;
+    Colliders col;
+    float dt, inv_dt2, keep;
+};
+
+inline SubstepView substep_view(ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col) {
+    SubstepView q;
+    q.x = st.x.data();
+    q.v = st.v.data();
+    q.pinned = st.pinned.data();
+    q.target = st.pin_target.data();
+    q.force = st.force.data();
+    q.faces = st.faces.data();
+    q.edges = st.topo.edges.data();
+    q.coff = st.topo.corner_offsets.data();
+    q.cslot = st.con.corner_slot.data();
+    q.hoff = st.con.hinge_offsets.data();
+    q.hslot = st.con.hinge_slot.data();
+    q.hopp = st.con.hinge_opposite.data();
+    q.dinv = st.con.face_dinv.data();
+    q.fw = st.con.face_weight.data();
+    q.hk = st.con.hinge_k.data();
+    q.hrest = st.con.hinge_rest.data();
+    q.hw = st.con.hinge_weight.data();
+    q.mass = st.con.mass.data();
+    q.diag = st.con.diag.data();
+    q.s = w.s.data();
+    q.x0 = w.x0.data();
+    q.cforce = w.corner_force.data();
+    q.hforce = w.hinge_force.data();
+    q.buf[0] = w.xa.data();
+    q.buf[1] = w.xb.data();
+    q.buf[2] = w.xc.data();
+    q.bad = w.bad.data();
+    q.V = st.vertex_count;
+    q.F = st.face_count;
+    q.E = st.topo.edge_count;
+    q.p = p;
+    q.col = col;
+    q.dt = dt;
+    q.inv_dt2 = 1.0f / (dt * dt);
+    q.keep = powf(1.0f - p.damping, dt);
+    return q;
+}
+
+// Iteration k reads buf[cur], buf[prev] and writes buf[next]; the substep's
+// start writes cur and prev, its end reads cur after the last iteration.
+TC_HD TC_INLINE void iterate_buffers(uint32_t k, uint32_t& prev, uint32_t& cur, uint32_t& next) {
+    prev = k % 3u;
+    cur = (k + 1u) % 3u;
+    next = (k + 2u) % 3u;
+}
+
+// The substep's start, per vertex: the inertial target (and the first iterate).
+TC_HD TC_INLINE void substep_begin(const SubstepView& q, uint32_t i) {
+    const SolverParams& p = q.p;
+    q.x0[i] = q.x[i];
+    vec3 si;
+    if (q.pinned[i]) {
+        si = q.target[i];
+    } else {
+        vec3 acc = p.gravity;
+        if (q.mass[i] > 0.0f) acc += q.force[i] * (1.0f / q.mass[i]);
+        si = collide(q.x[i] + q.v[i] * q.dt + acc * (q.dt * q.dt), p, q.col);
+    }
+    q.s[i] = si;
+    q.buf[0][i] = si;
+    q.buf[1][i] = si;
+}
+
+// Force terms of face id (id < F: stretch) or edge id - F (bending), each
+// written where its vertex will gather it.
+TC_HD TC_INLINE void element_terms(const SubstepView& q, const vec3* xc, uint32_t id) {
+    if (id < q.F) {
+        const uint32_t f = id;
+        const uint32_t* faces = q.faces;
+        vec2 G[3];
+        triangle_gradients(q.dinv + 4 * f, G);
+        const vec3 xs[3] = {xc[faces[3 * f]], xc[faces[3 * f + 1]], xc[faces[3 * f + 2]]};
+        vec3 c0, c1, p0, p1;
+        deformation(xs, G, c0, c1);
+        project_strain(c0, c1, q.p.strain_min, q.p.strain_max, p0, p1);
+        const vec3 r0 = (p0 - c0) * q.fw[f], r1 = (p1 - c1) * q.fw[f];
+        for (uint32_t k = 0; k < 3; ++k) q.cforce[q.cslot[3 * f + k]] = r0 * G[k].x + r1 * G[k].y;
+        return;
+    }
+    const uint32_t e = id - q.F;
+    if (q.hw[e] == 0.0f) return;  // a boundary edge: no terms
+    const float* hk = q.hk + 4 * e;
+    const vec3 qv = xc[q.edges[2 * e]] * hk[0] + xc[q.edges[2 * e + 1]] * hk[1] + xc[q.hopp[2 * e]] * hk[2] +
+                    xc[q.hopp[2 * e + 1]] * hk[3];
+    const float l = length(qv);
+    // keep the rest curvature's length, along the current direction
+    const vec3 h = (l > 1e-12f ? qv * (q.hrest[e] / l) : qv) - qv;
+    for (uint32_t k = 0; k < 4; ++k) {
+        const uint32_t slot = q.hslot[4 * e + k];
+        if (slot != kNone) q.hforce[slot] = h * (q.hw[e] * hk[k]);
+    }
+}
+
+// Per vertex: gather its terms, Jacobi update, Chebyshev blend, colliders.
+TC_HD TC_INLINE void vertex_update(const SubstepView& q, const vec3* xc, const vec3* xp, vec3* xn, float om,
+                                   uint32_t i) {
+    if (q.pinned[i]) {
+        xn[i] = q.target[i];
+        return;
+    }
+    const float mi = q.mass[i] * q.inv_dt2;
+    vec3 r = (q.s[i] - xc[i]) * mi;
+    for (uint32_t n = q.coff[i]; n < q.coff[i + 1]; ++n) r += q.cforce[n];
+    for (uint32_t n = q.hoff[i]; n < q.hoff[i + 1]; ++n) r += q.hforce[n];
+    const float d = mi + q.diag[i];
+    const vec3 jac = d > 0.0f ? xc[i] + r * (1.0f / d) : xc[i];
+    const vec3 blended = (jac - xc[i]) * (om * q.p.relaxation) + (xc[i] - xp[i]) * om + xp[i];
+    xn[i] = collide(blended, q.p, q.col);
+}
+
+// The substep's end, per vertex: velocity, contact friction, divergence flag.
+TC_HD TC_INLINE void substep_end(const SubstepView& q, const vec3* xf, uint32_t i) {
+    const SolverParams& p = q.p;
+    const vec3 xi = xf[i];
+    vec3 vi = (xi - q.x0[i]) * (1.0f / q.dt) * q.keep;
+    if (q.pinned[i]) vi = vec3{0.0f, 0.0f, 0.0f};
+    const float reach = p.collision_margin * 1.01f;
+    if (p.ground_enabled && xi.y <= p.ground_height + reach) {
+        if (vi.y < 0.0f) vi.y = 0.0f;
+        vi.x *= 1.0f - p.friction;
+        vi.z *= 1.0f - p.friction;
+    }
+    for (uint32_t k = 0; k < q.col.sphere_count; ++k) {
+        const Sphere sp = q.col.spheres[k];
+        const vec3 d = xi - sp.c;
+        const float l = length(d);
+        if (l > 1e-12f && l <= sp.r + reach) {
+            const vec3 nrm = d * (1.0f / l);
+            const float vn = dot(vi, nrm);
+            const vec3 vt = vi - nrm * vn;
+            vi = vt * (1.0f - p.friction) + nrm * (vn > 0.0f ? vn : 0.0f);
+        }
+    }
+    q.x[i] = xi;
+    q.v[i] = vi;
+    if (!is_finite(xi) || !is_finite(vi) || dot(vi, vi) > p.max_speed * p.max_speed) q.bad[i] = 1u;
+}
+
+// One substep of dt, as a sequence of launches (one per phase), so that a
+// whole frame of substeps can be captured as one CUDA graph. Vertices whose
+// position turns non-finite or whose speed passes p.max_speed are flagged in
+// w.bad (which the caller clears and checks once per frame: see pd_check).
+// w.ensure() must have run. (backends/pd_frame_cuda.cuh runs the same element
+// functions as one persistent kernel a frame.)
 template <class Ex>
 void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col) {
-    const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
-
-    vec3* x = st.x.data();
-    vec3* v = st.v.data();
-    const uint32_t* pinned = st.pinned.data();
-    const vec3* target = st.pin_target.data();
-    const vec3* force = st.force.data();
-    const uint32_t* faces = st.faces.data();
-    const uint32_t* edges = st.topo.edges.data();
-    const uint32_t* coff = st.topo.corner_offsets.data();
-    const uint32_t* cslot = st.con.corner_slot.data();
-    const uint32_t* hoff = st.con.hinge_offsets.data();
-    const uint32_t* hslot = st.con.hinge_slot.data();
-    const float* dinv = st.con.face_dinv.data();
-    const float* fw = st.con.face_weight.data();
-    const float* hk = st.con.hinge_k.data();
-    const uint32_t* hopp = st.con.hinge_opposite.data();
-    const float* hrest = st.con.hinge_rest.data();
-    const float* hw = st.con.hinge_weight.data();
-    const float* mass = st.con.mass.data();
-    const float* diag = st.con.diag.data();
-    vec3* s = w.s.data();
-    vec3* x0 = w.x0.data();
-    vec3* cforce = w.corner_force.data();
-    vec3* hforce = w.hinge_force.data();
-    uint32_t* bad = w.bad.data();
-    vec3* prev = w.xa.data();
-    vec3* cur = w.xb.data();
-    vec3* next = w.xc.data();
-    const float inv_dt2 = 1.0f / (dt * dt);
-
-    ex.for_each(V, [=] TC_HD(uint32_t i) {
-        x0[i] = x[i];
-        vec3 si;
-        if (pinned[i]) {
-            si = target[i];
-        } else {
-            vec3 acc = p.gravity;
-            if (mass[i] > 0.0f) acc += force[i] * (1.0f / mass[i]);
-            si = collide(x[i] + v[i] * dt + acc * (dt * dt), p, col);
-        }
-        s[i] = si;
-        cur[i] = si;
-        prev[i] = si;
-    });
-
+    const SubstepView q = substep_view(st, w, p, dt, col);
+    ex.for_each(q.V, [=] TC_HD(uint32_t i) { substep_begin(q, i); });
     float omega = 1.0f;
+    uint32_t prev = 0, cur = 1, next = 2;
     for (uint32_t k = 0; k < p.iterations; ++k) {
         omega = chebyshev_omega(k, p.chebyshev_delay, p.chebyshev_rho, omega);
-        const float om = omega, gamma = p.relaxation;
-        const vec3* xc = cur;
-        // Force terms of the faces (stretch) and edges (bending) in one
-        // launch, threads [0, F) faces and [F, F + E) edges, each written to
-        // the place its vertex gathers it from.
-        ex.for_each(F + E, [=] TC_HD(uint32_t id) {
-            if (id < F) {
-                const uint32_t f = id;
-                vec2 G[3];
-                triangle_gradients(dinv + 4 * f, G);
-                const vec3 xs[3] = {xc[faces[3 * f]], xc[faces[3 * f + 1]], xc[faces[3 * f + 2]]};
-                vec3 c0, c1, p0, p1;
-                deformation(xs, G, c0, c1);
-                project_strain(c0, c1, p.strain_min, p.strain_max, p0, p1);
-                const vec3 r0 = (p0 - c0) * fw[f], r1 = (p1 - c1) * fw[f];
-                for (uint32_t k = 0; k < 3; ++k) cforce[cslot[3 * f + k]] = r0 * G[k].x + r1 * G[k].y;
-                return;
-            }
-            const uint32_t e = id - F;
-            if (hw[e] == 0.0f) return;  // a boundary edge: no terms
-            const uint32_t hv[4] = {edges[2 * e], edges[2 * e + 1], hopp[2 * e], hopp[2 * e + 1]};
-            const vec3 q = xc[hv[0]] * hk[4 * e] + xc[hv[1]] * hk[4 * e + 1] + xc[hv[2]] * hk[4 * e + 2] +
-                           xc[hv[3]] * hk[4 * e + 3];
-            const float l = length(q);
-            // keep the rest curvature's length, along the current direction
-            const vec3 h = (l > 1e-12f ? q * (hrest[e] / l) : q) - q;
-            for (uint32_t k = 0; k < 4; ++k)
-                if (hslot[4 * e + k] != kNone) hforce[hslot[4 * e + k]] = h * (hw[e] * hk[4 * e + k]);
-        });
-        const vec3* xp = prev;
-        vec3* xn = next;
-        ex.for_each(V, [=] TC_HD(uint32_t i) {
-            if (pinned[i]) {
-                xn[i] = target[i];
-                return;
-            }
-            const float mi = mass[i] * inv_dt2;
-            vec3 r = (s[i] - xc[i]) * mi;
-            for (uint32_t n = coff[i]; n < coff[i + 1]; ++n) r += cforce[n];
-            for (uint32_t n = hoff[i]; n < hoff[i + 1]; ++n) r += hforce[n];
-            const float d = mi + diag[i];
-            const vec3 jac = d > 0.0f ? xc[i] + r * (1.0f / d) : xc[i];
-            const vec3 blended = (jac - xc[i]) * (om * gamma) + (xc[i] - xp[i]) * om + xp[i];
-            xn[i] = collide(blended, p, col);
-        });
-        vec3* t = prev;
-        prev = cur;
-        cur = next;
-        next = t;
+        iterate_buffers(k, prev, cur, next);
+        const vec3 *xc = q.buf[cur], *xp = q.buf[prev];
+        vec3* xn = q.buf[next];
+        const float om = omega;
+        ex.for_each(q.F + q.E, [=] TC_HD(uint32_t id) { element_terms(q, xc, id); });
+        ex.for_each(q.V, [=] TC_HD(uint32_t i) { vertex_update(q, xc, xp, xn, om, i); });
     }
+    iterate_buffers(p.iterations, prev, cur, next);
+    const vec3* xf = q.buf[cur];
+    ex.for_each(q.V, [=] TC_HD(uint32_t i) { substep_end(q, xf, i); });
+}
 
-    const vec3* xf = cur;
-    const float keep = powf(1.0f - p.damping, dt);
-    ex.for_each(V, [=] TC_HD(uint32_t i) {
-        const vec3 xi = xf[i];
-        vec3 vi = (xi - x0[i]) * (1.0f / dt) * keep;
-        if (pinned[i]) vi = vec3{0.0f, 0.0f, 0.0f};
-        const float reach = p.collision_margin * 1.01f;
-        if (p.ground_enabled && xi.y <= p.ground_height + reach) {
-            if (vi.y < 0.0f) vi.y = 0.0f;
-            vi.x *= 1.0f - p.friction;
-            vi.z *= 1.0f - p.friction;
-        }
-        for (uint32_t k = 0; k < col.sphere_count; ++k) {
-            const Sphere sp = col.spheres[k];
-            const vec3 d = xi - sp.c;
-            const float l = length(d);
-            if (l > 1e-12f && l <= sp.r + reach) {
-                const vec3 nrm = d * (1.0f / l);
-                const float vn = dot(vi, nrm);
-                const vec3 vt = vi - nrm * vn;
-                vi = vt * (1.0f - p.friction) + nrm * (vn > 0.0f ? vn : 0.0f);
-            }
-        }
-        x[i] = xi;
-        v[i] = vi;
-        if (!is_finite(xi) || !is_finite(vi) || dot(vi, vi) > p.max_speed * p.max_speed) bad[i] = 1u;
-    });
+// A frame as one kernel where the backend has one for this cloth (CUDA:
+// solver/pd_frame_persistent.cuh); elsewhere false, and the caller runs the
+// substeps as launches.
+template <class Ex>
+bool pd_frame_persistent(Ex&, ClothState&, StepScratch&, const SolverParams&, float, uint32_t, Colliders) {
+    return false;
 }
 
 // Before a frame's substeps: keeps the state to roll back to and clears the

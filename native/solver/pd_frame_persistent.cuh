@@ -1,0 +1,83 @@
+// pd_frame_persistent.cuh - a whole frame of substeps as one cooperative
+// kernel on the CUDA backend: every phase of pd_substep (the same element
+// functions of pd_step.h, in the same order) runs as a grid-stride loop, the
+// phases separated by grid-wide barriers. A frame as launches is about 180
+// short kernels (10 substeps x (2 per iteration x 8 + 2)), and on a cloth of
+// tens of thousands of faces each is bound by launch latency, not by memory;
+// a barrier costs a fraction of that. Larger cloths, or devices without
+// cooperative launch, take the graph of launches instead.
+//
+// In:  the substep view (pd_step.h), substeps of the frame.
+// Out: false if the cloth is too large for it (nothing launched), else the
+//      frame is enqueued on the executor's stream.
+#pragma once
+
+#include <cooperative_groups.h>
+
+#include "exec/cuda_exec.cuh"
+#include "solver/pd_step.h"
+
+namespace tc {
+
+__global__ inline void tc_pd_frame_kernel(SubstepView q, uint32_t substeps) {
+    cooperative_groups::grid_group grid = cooperative_groups::this_grid();
+    const uint32_t tid = blockIdx.x * blockDim.x + threadIdx.x, stride = gridDim.x * blockDim.x;
+    const SolverParams& p = q.p;
+    for (uint32_t s = 0; s < substeps; ++s) {
+        for (uint32_t i = tid; i < q.V; i += stride) substep_begin(q, i);
+        grid.sync();
+        float omega = 1.0f;
+        uint32_t prev = 0, cur = 1, next = 2;
+        for (uint32_t k = 0; k < p.iterations; ++k) {
+            omega = chebyshev_omega(k, p.chebyshev_delay, p.chebyshev_rho, omega);
+            iterate_buffers(k, prev, cur, next);
+            for (uint32_t id = tid; id < q.F + q.E; id += stride) element_terms(q, q.buf[cur], id);
+            grid.sync();
+            for (uint32_t i = tid; i < q.V; i += stride) vertex_update(q, q.buf[cur], q.buf[prev], q.buf[next], omega, i);
+            grid.sync();
+        }
+        iterate_buffers(p.iterations, prev, cur, next);
+        for (uint32_t i = tid; i < q.V; i += stride) substep_end(q, q.buf[cur], i);
+        grid.sync();
+    }
+}
+
+// Blocks of kPersistentBlock threads the device keeps resident for the kernel
+// at once (0 without cooperative launch); computed once per device.
+constexpr uint32_t kPersistentBlock = 256;
+inline uint32_t persistent_resident_blocks(int device) {
+    static int cached[64];
+    static bool known[64];
+    if (device < 0 || device >= 64) return 0;
+    if (!known[device]) {
+        int coop = 0, sms = 0, per_sm = 0;
+        cudaDeviceGetAttribute(&coop, cudaDevAttrCooperativeLaunch, device);
+        cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device);
+        if (cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, tc_pd_frame_kernel, kPersistentBlock, 0) !=
+            cudaSuccess)
+            per_sm = 0;
+        cudaGetLastError();
+        cached[device] = coop ? sms * per_sm : 0;
+        known[device] = true;
+    }
+    return uint32_t(cached[device]);
+}
+
+inline bool pd_frame_persistent(CudaExec& ex, ClothState& st, StepScratch& w, const SolverParams& p, float h,
+                                uint32_t substeps, Colliders col) {
+    const uint32_t resident = persistent_resident_blocks(ex.device());
+    const uint32_t work = st.face_count + st.topo.edge_count;
+    // beyond a few elements a thread, separate launches keep more memory
+    // traffic in flight than one register-heavy kernel
+    if (resident == 0 || work > 4u * resident * kPersistentBlock) return false;
+    const uint32_t wanted = (std::max(work, st.vertex_count) + kPersistentBlock - 1) / kPersistentBlock;
+    const uint32_t blocks = std::max(1u, std::min(resident, wanted));
+    SubstepView q = substep_view(st, w, p, h, col);
+    void* args[] = {&q, &substeps};
+    TC_CUDA(cudaLaunchCooperativeKernel(reinterpret_cast<const void*>(tc_pd_frame_kernel), dim3(blocks),
+                                        dim3(kPersistentBlock), args, 0, ex.stream()));
+    ex.count_launch();
+    return true;
+}
+
+}  // namespace tc
