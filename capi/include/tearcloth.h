@@ -143,6 +143,12 @@ typedef struct tc_cloth_desc {
                                   melt_temperature; [0, 0.9]; default 0.3 */
     uint32_t heat_iterations;  /* Jacobi iterations of the implicit heat step, [1, 64];
                                   default 8 */
+    /* --- since 1.1: tethers */
+    float tether_scale;        /* every vertex joined to a pin by the cloth stays within
+                                  tether_scale times its shortest rest path (over edges)
+                                  to the nearest pin (times tear_strain when tearing is on),
+                                  so that a hanging cloth of any resolution does not sag like
+                                  rubber; 0 = no tethers, else >= 1; default 1.1 */
 } tc_cloth_desc;
 
 /* The size of tc_cloth_desc in version 1.0, the smallest struct_size accepted. */

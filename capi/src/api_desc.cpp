@@ -44,6 +44,7 @@ TC_API void tc_cloth_desc_default(tc_cloth_desc* d) {
     d->melt_temperature = sp.melt_temperature;
     d->shrink_max = sp.shrink_max;
     d->heat_iterations = sp.heat_iterations;
+    d->tether_scale = sp.tether_scale;
 }
 
 TC_API void tc_grid_desc_default(tc_grid_desc* g) {
@@ -76,7 +77,8 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
                         d.gravity[2],       d.chebyshev_rho,     d.relaxation,     d.ground_height,
                         d.friction,         d.collision_margin,  d.max_speed,      d.cut_snap,
                         d.cut_face_margin,  d.tear_strain,       d.heat_diffusivity, d.heat_cooling,
-                        d.ambient_temperature, d.shrink_temperature, d.melt_temperature, d.shrink_max};
+                        d.ambient_temperature, d.shrink_temperature, d.melt_temperature, d.shrink_max,
+                        d.tether_scale};
     for (float f : fs)
         if (!std::isfinite(f)) return error(TC_ERROR_NON_FINITE, "tc_cloth_desc holds a NaN or infinite number");
     if (!(d.density > 0)) return bad("density", "must be > 0");
@@ -103,6 +105,7 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
         return bad("melt_temperature", "must be above shrink_temperature");
     if (!(d.shrink_max >= 0 && d.shrink_max <= 0.9f)) return bad("shrink_max", "must lie in [0, 0.9]");
     if (d.heat_iterations < 1 || d.heat_iterations > 64) return bad("heat_iterations", "must lie in [1, 64]");
+    if (!(d.tether_scale == 0 || d.tether_scale >= 1)) return bad("tether_scale", "must be 0 (no tethers) or >= 1");
     sp.density = d.density;
     sp.stretch_stiffness = d.stretch_stiffness;
     sp.bend_stiffness = d.bend_stiffness;
@@ -129,6 +132,7 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     sp.melt_temperature = d.melt_temperature;
     sp.shrink_max = d.shrink_max;
     sp.heat_iterations = d.heat_iterations;
+    sp.tether_scale = d.tether_scale;
     cp.snap = d.cut_snap;
     cp.face_margin = d.cut_face_margin;
     return TC_OK;

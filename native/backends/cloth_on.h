@@ -76,6 +76,12 @@ template <class T>
 void write_one(Array<T>& a, uint32_t i, const T& value) {
     a.memory()->to_space(a.data() + i, &value, sizeof(T));
 }
+template <class T>
+T read_one(const Array<T>& a, uint32_t i) {
+    T value;
+    a.memory()->to_host(&value, a.data() + i, sizeof(T));
+    return value;
+}
 
 template <class Ex>
 class ClothOn final : public Cloth {
@@ -108,10 +114,11 @@ public:
         SolverParams local = sp_;
         local.ground_height -= anchor_.y;
         ex_.stamp(8);
+        const Tethers* teth = tethers();
         pd_begin(ex_, st_, scratch_);
-        if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col))
+        if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth))
             ex_.run_graph(graph_, graph_key(h), [&] {
-                for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col);
+                for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col, teth);
             });
         pd_check(ex_, st_, scratch_);
         ex_.stamp(9);
@@ -134,10 +141,24 @@ public:
             st_ = std::move(out);
             ++version_;
             ++melts_;
+            tethers_dirty_ = true;
         }
         ex_.stamp(13);
         heat_seconds_ = ex_.seconds(12, 13);
     }
+    // The tethers of the current pins and topology, rebuilt after either
+    // changed; null when the cloth has none.
+    const Tethers* tethers() {
+        if (sp_.tether_scale <= 0.0f) return nullptr;
+        if (tethers_dirty_) {
+            tethers_on_ = ex_.reduce_max(st_.pinned.data(), st_.vertex_count) != 0;
+            if (tethers_on_) tethers_ = build_tethers(ex_, st_);
+            tethers_dirty_ = false;
+            ++version_;
+        }
+        return tethers_on_ ? &tethers_ : nullptr;
+    }
+
     uint32_t melts() const override { return melts_; }
     double last_heat_seconds() const override { return heat_seconds_; }
 
@@ -166,6 +187,7 @@ public:
             st_ = std::move(r.state);
             ++version_;
             ++tears_;
+            tethers_dirty_ = true;
         }
     }
     uint32_t tears() const override { return tears_; }
@@ -173,12 +195,18 @@ public:
 
     void pin(uint32_t i, vec3 world_target) override {
         const vec3 target = world_target - anchor_;
+        // a pin moved to a new target keeps its tethers (hosts move pins
+        // every frame); a new pin changes them
+        if (!read_one(st_.pinned, i)) tethers_dirty_ = true;
         write_one(st_.pin_target, i, target);
         write_one(st_.pinned, i, 1u);
         write_one(st_.x, i, target);
         write_one(st_.v, i, vec3{0.0f, 0.0f, 0.0f});
     }
-    void unpin(uint32_t i) override { write_one(st_.pinned, i, 0u); }
+    void unpin(uint32_t i) override {
+        if (read_one(st_.pinned, i)) tethers_dirty_ = true;
+        write_one(st_.pinned, i, 0u);
+    }
     void pull(uint32_t i, vec3 f) override { write_one(st_.force, i, f); }
     void set_spheres(const std::vector<Sphere>& world) override {
         std::vector<Sphere> s(world);
@@ -209,6 +237,7 @@ public:
         if (r.faces_cut == 0) return 0;
         st_ = std::move(r.state);  // the commit: the old state is released only now
         ++version_;
+        tethers_dirty_ = true;
         return r.faces_cut;
     }
     const CutTimings& last_cut_timings() const override { return timings_; }
@@ -239,6 +268,10 @@ public:
         s.mass = st_.con.mass.to_vector();
         s.temperature = st_.temperature.to_vector();
         s.shrink = st_.shrink.to_vector();
+        if (tethers_on_ && !tethers_dirty_) {
+            s.tether_anchor = tethers_.anchor.to_vector();
+            s.tether_length = tethers_.length.to_vector();
+        }
         return s;
     }
 
@@ -284,6 +317,8 @@ private:
     size_t heat_source_count_ = 0;
     Array<uint32_t> heat_flags_;
     bool heat_on_ = false;
+    Tethers tethers_;
+    bool tethers_dirty_ = true, tethers_on_ = false;
     uint32_t melts_ = 0;
     double heat_seconds_ = 0;
 };

@@ -26,6 +26,9 @@ struct ClothSnapshot {
     std::vector<vec3> pin_target, force;
     std::vector<uint32_t> edges, edge_faces, face_edges;
     std::vector<float> mass, temperature, shrink;
+    // the tethers in use (empty if none, or not built since the last change)
+    std::vector<uint32_t> tether_anchor;
+    std::vector<float> tether_length;
 };
 
 // Seconds spent per phase of the last cut (measured with device events on

@@ -47,6 +47,10 @@ struct SolverParams {
     float melt_temperature = 250.0f;
     float shrink_max = 0.3f;
     uint32_t heat_iterations = 8;
+    // Tethers (solver/tethers.h): a vertex stays within tether_scale times
+    // its shortest rest path to the nearest pin (times tear_strain where the
+    // cloth tears, so that it can stretch far enough to). 0 = no tethers.
+    float tether_scale = 1.1f;
 };
 
 struct CutParams {

@@ -64,7 +64,7 @@ inline uint32_t persistent_resident_blocks(int device) {
 }
 
 inline bool pd_frame_persistent(CudaExec& ex, ClothState& st, StepScratch& w, const SolverParams& p, float h,
-                                uint32_t substeps, Colliders col) {
+                                uint32_t substeps, Colliders col, const Tethers* tethers) {
     const uint32_t resident = persistent_resident_blocks(ex.device());
     const uint32_t work = st.face_count + st.topo.edge_count;
     // beyond a few elements a thread, separate launches keep more memory
@@ -72,7 +72,7 @@ inline bool pd_frame_persistent(CudaExec& ex, ClothState& st, StepScratch& w, co
     if (resident == 0 || work > 4u * resident * kPersistentBlock) return false;
     const uint32_t wanted = (std::max(work, st.vertex_count) + kPersistentBlock - 1) / kPersistentBlock;
     const uint32_t blocks = std::max(1u, std::min(resident, wanted));
-    SubstepView q = substep_view(st, w, p, h, col);
+    SubstepView q = substep_view(st, w, p, h, col, tethers);
     void* args[] = {&q, &substeps};
     TC_CUDA(cudaLaunchCooperativeKernel(reinterpret_cast<const void*>(tc_pd_frame_kernel), dim3(blocks),
                                         dim3(kPersistentBlock), args, 0, ex.stream()));

@@ -15,6 +15,7 @@
 #include "core/error.h"
 #include "core/params.h"
 #include "solver/element_math.h"
+#include "solver/tethers.h"
 
 namespace tc {
 
@@ -79,14 +80,21 @@ struct SubstepView {
     vec3 *s, *x0, *cforce, *hforce;
     vec3* buf[3];  // the Chebyshev iterates, rotated (see iterate_buffers)
     uint32_t* bad;
+    const uint32_t* tether_anchor;  // null: no tethers
+    const float* tether_length;
+    float tether_scale;
     uint32_t V, F, E;
     SolverParams p;
     Colliders col;
     float dt, inv_dt2, keep;
 };
 
-inline SubstepView substep_view(ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col) {
+inline SubstepView substep_view(ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col,
+                                const Tethers* tethers) {
     SubstepView q;
+    q.tether_anchor = tethers ? tethers->anchor.data() : nullptr;
+    q.tether_length = tethers ? tethers->length.data() : nullptr;
+    q.tether_scale = p.tether_scale * (p.tear_strain > 1.0f ? p.tear_strain : 1.0f);
     q.x = st.x.data();
     q.v = st.v.data();
     q.pinned = st.pinned.data();
@@ -200,7 +208,13 @@ TC_HD TC_INLINE void vertex_update(const SubstepView& q, const vec3* xc, const v
 // The substep's end, per vertex: velocity, contact friction, divergence flag.
 TC_HD TC_INLINE void substep_end(const SubstepView& q, const vec3* xf, uint32_t i) {
     const SolverParams& p = q.p;
-    const vec3 xi = xf[i];
+    vec3 xi = xf[i];
+    if (q.tether_anchor && !q.pinned[i] && q.tether_anchor[i] != kNone) {
+        const vec3 c = q.target[q.tether_anchor[i]];
+        const vec3 d = xi - c;
+        const float l = length(d), lim = q.tether_length[i] * q.tether_scale;
+        if (l > lim) xi = c + d * (lim / l);  // pulled back onto the tether's sphere
+    }
     vec3 vi = (xi - q.x0[i]) * (1.0f / q.dt) * q.keep;
     if (q.pinned[i]) vi = vec3{0.0f, 0.0f, 0.0f};
     const float reach = p.collision_margin * 1.01f;
@@ -232,8 +246,9 @@ TC_HD TC_INLINE void substep_end(const SubstepView& q, const vec3* xf, uint32_t 
 // w.ensure() must have run. (backends/pd_frame_cuda.cuh runs the same element
 // functions as one persistent kernel a frame.)
 template <class Ex>
-void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col) {
-    const SubstepView q = substep_view(st, w, p, dt, col);
+void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col,
+                const Tethers* tethers = nullptr) {
+    const SubstepView q = substep_view(st, w, p, dt, col, tethers);
     ex.for_each(q.V, [=] TC_HD(uint32_t i) { substep_begin(q, i); });
     float omega = 1.0f;
     uint32_t prev = 0, cur = 1, next = 2;
@@ -255,7 +270,8 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
 // solver/pd_frame_persistent.cuh); elsewhere false, and the caller runs the
 // substeps as launches.
 template <class Ex>
-bool pd_frame_persistent(Ex&, ClothState&, StepScratch&, const SolverParams&, float, uint32_t, Colliders) {
+bool pd_frame_persistent(Ex&, ClothState&, StepScratch&, const SolverParams&, float, uint32_t, Colliders,
+                         const Tethers*) {
     return false;
 }
 

@@ -73,6 +73,10 @@ std::vector<BadDesc> bad_descs() {
          TC_ERROR_INVALID_ARGUMENT},
         {"heat_iterations 65", "heat_iterations", [](tc_cloth_desc& d) { d.heat_iterations = 65; },
          TC_ERROR_INVALID_ARGUMENT},
+        {"tether_scale in (0, 1)", "tether_scale", [](tc_cloth_desc& d) { d.tether_scale = 0.5f; },
+         TC_ERROR_INVALID_ARGUMENT},
+        {"tether_scale < 0", "tether_scale", [](tc_cloth_desc& d) { d.tether_scale = -1.0f; },
+         TC_ERROR_INVALID_ARGUMENT},
     };
     // a NaN or an infinity in every float field
     struct FloatField {
@@ -104,6 +108,7 @@ std::vector<BadDesc> bad_descs() {
         {"shrink_temperature", [](tc_cloth_desc& d) { return &d.shrink_temperature; }},
         {"melt_temperature", [](tc_cloth_desc& d) { return &d.melt_temperature; }},
         {"shrink_max", [](tc_cloth_desc& d) { return &d.shrink_max; }},
+        {"tether_scale", [](tc_cloth_desc& d) { return &d.tether_scale; }},
     };
     static std::vector<std::string> names;  // keeps the c_str()s alive
     names.clear();

@@ -165,9 +165,11 @@ def test_scene_obj_hangs_with_bounded_stretch(ctx, scenes_dir):
     assert r.min() > 0.8
 
 
-@pytest.mark.xfail(strict=True, reason="known limitation: with the default solver settings (10 substeps x 8 Jacobi "
-                                        "iterations) the edges next to the two pins of this 1490-vertex mesh "
-                                        "stretch to ~1.5x their rest length although strain_max is 1")
 def test_scene_obj_hangs_without_overstretching_with_default_settings(ctx, scenes_dir):
+    # The truncated Jacobi solve alone lets the edges next to the pins, which
+    # carry the whole weight, reach ~1.5x; the default tethers (tether_scale
+    # 1.1 of the shortest rest path to a pin) hold every edge near its length.
     cloth = _hang_scene(ctx, scenes_dir, frames=30)
     assert tcutil.stretch_ratios(cloth).max() < 1.15
+    loose = _hang_scene(ctx, scenes_dir, frames=30, tether_scale=0.0)
+    assert tcutil.stretch_ratios(loose).max() > tcutil.stretch_ratios(cloth).max()

@@ -1,0 +1,90 @@
+// tethers.h - long-range attachments: every vertex that a path over the cloth
+// joins to a pinned vertex is tethered to the nearest one (along the rest
+// mesh's edges) and may never be farther from that pin's target than the
+// path's length times a scale. A hanging cloth then cannot stretch far under
+// its weight at any resolution: the Jacobi iterations carry a pin's support
+// only a ring of vertices per iteration, so a cloth of a few hundred
+// vertices across would otherwise sag like rubber within a frame's
+// iterations. Pieces cut off from every pin have no tether and fall freely.
+//
+// build_tethers: multi-source shortest paths (Bellman-Ford as Jacobi sweeps
+//   over each vertex's corners, double-buffered, so the result does not
+//   depend on thread order), redone when pins or the topology change.
+// In:  ClothState (rest, pinned, faces, corners). Out: #V anchor vertex
+//   (kNone: untethered), #V path length.
+#pragma once
+
+#include "core/cloth_state.h"
+
+namespace tc {
+
+struct Tethers {
+    Array<uint32_t> anchor;  // #V nearest pinned vertex along the mesh, or kNone
+    Array<float> length;     // #V that path's rest length
+};
+
+template <class Ex>
+Tethers build_tethers(Ex& ex, const ClothState& st) {
+    Memory& mem = ex.memory();
+    const uint32_t V = st.vertex_count;
+    Tethers t;
+    t.anchor = Array<uint32_t>(mem, V);
+    t.length = Array<float>(mem, V);
+    if (V == 0) return t;
+    Array<uint32_t> anchor_b(mem, V), changed(mem, V);
+    Array<float> length_b(mem, V);
+    const uint32_t* pinned = st.pinned.data();
+    uint32_t* a0 = t.anchor.data();
+    float* l0 = t.length.data();
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        a0[v] = pinned[v] ? v : kNone;
+        l0[v] = 0.0f;
+    });
+    const vec3* X = st.rest.data();
+    const uint32_t* faces = st.faces.data();
+    const uint32_t* coff = st.topo.corner_offsets.data();
+    const uint32_t* corners = st.topo.corners.data();
+    uint32_t* ch = changed.data();
+    // ping-pong between (anchor, length) and the _b copies; a sweep can only
+    // shorten paths, so it ends when one changes nothing (checked every few
+    // sweeps: each check is a host sync)
+    uint32_t* as[2] = {t.anchor.data(), anchor_b.data()};
+    float* ls[2] = {t.length.data(), length_b.data()};
+    uint32_t cur = 0;
+    for (uint32_t sweep = 0; sweep < V + 1; ++sweep) {
+        const uint32_t* ain = as[cur];
+        const float* lin = ls[cur];
+        uint32_t* aout = as[cur ^ 1u];
+        float* lout = ls[cur ^ 1u];
+        ex.for_each(V, [=] TC_HD(uint32_t v) {
+            uint32_t best_a = ain[v];
+            float best_l = lin[v];
+            for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
+                const uint32_t c = corners[i], f = c / 3, k = c % 3;
+                for (uint32_t j = 1; j < 3; ++j) {
+                    const uint32_t u = faces[3 * f + (k + j) % 3];
+                    if (ain[u] == kNone) continue;
+                    const float l = lin[u] + length(X[u] - X[v]);
+                    if (best_a == kNone || l < best_l) {
+                        best_a = ain[u];
+                        best_l = l;
+                    }
+                }
+            }
+            ch[v] = (best_a != ain[v] || best_l != lin[v]) ? 1u : 0u;
+            aout[v] = best_a;
+            lout[v] = best_l;
+        });
+        cur ^= 1u;
+        if ((sweep % 8u) == 7u || sweep == V) {
+            if (ex.reduce_max(ch, V) == 0) break;
+        }
+    }
+    if (cur != 0) {
+        t.anchor.copy_from(anchor_b, V);
+        t.length.copy_from(length_b, V);
+    }
+    return t;
+}
+
+}  // namespace tc
