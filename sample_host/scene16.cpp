@@ -48,9 +48,11 @@ int main(int argc, char** argv) {
     TC_CHECK(tc_cloth_create_mesh(ctx, nullptr, mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
                                   uint32_t(mesh.indices.size()), mesh.uvs.empty() ? nullptr : mesh.uvs.data(), &cloth));
     std::vector<float> markers;
+    std::vector<uint32_t> pinned;
     for (const std::array<float, 3>& corner : {std::array<float, 3>{0, 1, 0}, std::array<float, 3>{1, 1, 0}}) {
         const uint32_t v = nearest_vertex(mesh.positions, corner);
         TC_CHECK(tc_cloth_pin(cloth, v, &mesh.positions[3 * v]));
+        pinned.push_back(v);
         markers.insert(markers.end(), &mesh.positions[3 * v], &mesh.positions[3 * v] + 3);
     }
     std::printf("scene 16 on %s: %u faces, device %s\n", scene.c_str(), uint32_t(mesh.indices.size() / 3), device);
@@ -99,9 +101,18 @@ int main(int argc, char** argv) {
         ri.view_min[k] = 1e30f;
         ri.view_max[k] = -1e30f;
     }
-    for (size_t i = 0; i < pos.size(); ++i) {
-        ri.view_min[i % 3] = std::min(ri.view_min[i % 3], pos[i]);
-        ri.view_max[i % 3] = std::max(ri.view_max[i % 3], pos[i]);
+    // the camera frames the piece(s) still hanging from the pins; pieces cut
+    // free fall out of the picture
+    std::vector<uint32_t> piece(V);
+    TC_CHECK(tc_cloth_read_piece_ids(cloth, piece.data(), V));
+    std::vector<char> hanging(V + 1, 0);
+    for (uint32_t v : pinned) hanging[piece[v]] = 1;
+    for (uint32_t v = 0; v < V; ++v) {
+        if (!hanging[piece[v]]) continue;
+        for (int k = 0; k < 3; ++k) {
+            ri.view_min[k] = std::min(ri.view_min[k], pos[3 * v + k]);
+            ri.view_max[k] = std::max(ri.view_max[k], pos[3 * v + k]);
+        }
     }
     std::filesystem::create_directories(out);
     const std::string png = out + "/scene16_" + std::to_string(mesh.indices.size() / 3) + ".png";
