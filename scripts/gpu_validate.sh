@@ -69,6 +69,7 @@ if command -v compute-sanitizer >/dev/null; then
   note "compute-sanitizer memcheck (cuts, steps, pieces on the GPU): exit $r1 and $? ($(grep -cE 'ERROR SUMMARY: 0 errors' "$OUT/sanitizer.log") clean summaries)"
 fi
 run_ctest cpu
+[ "${TC_VALIDATE_CPU_BENCH:-1}" = 0 ] && { note "== done, status $status (CPU bench skipped)"; exit $status; }
 # the CPU backend's figures, with the thread count of a 2-core machine
 "$BUILD/bench/tearcloth_bench" --backend cpu --threads "${BENCH_CPU_THREADS:-2}" --cpu-sweep-max 40000 \
   --scenes "$SCENES" --json "$LOGS/bench_cpu.json" >>"$OUT/bench.txt" 2>&1 || status=1
