@@ -4,8 +4,8 @@
 // phases separated by grid-wide barriers. A frame as launches is about 180
 // short kernels (10 substeps x (2 per iteration x 8 + 2)), and on a cloth of
 // tens of thousands of faces each is bound by launch latency, not by memory;
-// a barrier costs a fraction of that. Larger cloths, or devices without
-// cooperative launch, take the graph of launches instead.
+// a barrier costs less than a launch while few blocks wait at it. Larger
+// cloths, or devices without cooperative launch, take the graph of launches.
 //
 // In:  the substep view (pd_step.h), substeps of the frame.
 // Out: false if the cloth is too large for it (nothing launched), else the
@@ -45,6 +45,7 @@ __global__ inline void tc_pd_frame_kernel(SubstepView q, uint32_t substeps) {
 // Blocks of kPersistentBlock threads the device keeps resident for the kernel
 // at once (0 without cooperative launch); computed once per device.
 constexpr uint32_t kPersistentBlock = 256;
+constexpr uint32_t kPersistentMaxElements = 32768;  // faces + edges (see pd_frame_persistent)
 inline uint32_t persistent_resident_blocks(int device) {
     static int cached[64];
     static bool known[64];
@@ -67,9 +68,12 @@ inline bool pd_frame_persistent(CudaExec& ex, ClothState& st, StepScratch& w, co
                                 uint32_t substeps, Colliders col, const Tethers* tethers) {
     const uint32_t resident = persistent_resident_blocks(ex.device());
     const uint32_t work = st.face_count + st.topo.edge_count;
-    // beyond a few elements a thread, separate launches keep more memory
-    // traffic in flight than one register-heavy kernel
-    if (resident == 0 || work > 4u * resident * kPersistentBlock) return false;
+    // Measured on an H100 (grid-wide barriers cost more the more blocks wait
+    // at them): a frame of the 10k-face grid (25k faces and edges) took
+    // 1.02 ms here against 1.16 ms as a graph of launches, the 2.8k- and
+    // 9k-face scenes 1.02 and 1.14 ms against 2.13 and 2.36 ms; at 40k faces
+    // (100k elements) 2.07 ms against 1.25 ms. So only small cloths take it.
+    if (resident == 0 || work > kPersistentMaxElements) return false;
     const uint32_t wanted = (std::max(work, st.vertex_count) + kPersistentBlock - 1) / kPersistentBlock;
     const uint32_t blocks = std::max(1u, std::min(resident, wanted));
     SubstepView q = substep_view(st, w, p, h, col, tethers);
