@@ -68,11 +68,12 @@ inline bool pd_frame_persistent(CudaExec& ex, ClothState& st, StepScratch& w, co
                                 uint32_t substeps, Colliders col, const Tethers* tethers) {
     const uint32_t resident = persistent_resident_blocks(ex.device());
     const uint32_t work = st.face_count + st.topo.edge_count;
-    // Measured on an H100 (grid-wide barriers cost more the more blocks wait
-    // at them): a frame of the 10k-face grid (25k faces and edges) took
-    // 1.02 ms here against 1.16 ms as a graph of launches, the 2.8k- and
-    // 9k-face scenes 1.02 and 1.14 ms against 2.13 and 2.36 ms; at 40k faces
-    // (100k elements) 2.07 ms against 1.25 ms. So only small cloths take it.
+    // Measured on an H100 against the graph of launches of the version
+    // before it (whose vertex pass still gathered through index chains):
+    // the 10k-face grid (25k faces and edges) 1.02 against 1.16 ms a frame,
+    // the 2.8k- and 9k-face scenes 1.02 and 1.14 against 2.13 and 2.36 ms,
+    // but the 40k-face grid (100k elements) 2.07 against 1.25 ms: barriers
+    // cost more the more blocks wait at them. So only small cloths take it.
     if (resident == 0 || work > kPersistentMaxElements) return false;
     const uint32_t wanted = (std::max(work, st.vertex_count) + kPersistentBlock - 1) / kPersistentBlock;
     const uint32_t blocks = std::max(1u, std::min(resident, wanted));
