@@ -22,7 +22,7 @@ summary=$OUT/summary.txt
 : >"$summary"
 note() { echo "$*" | tee -a "$summary"; }
 
-note "== $(date -u) commit $(git rev-parse --short HEAD 2>/dev/null || echo unknown)"
+note "== $(date -u) commit ${TC_COMMIT:-$(git rev-parse --short HEAD 2>/dev/null || echo unknown)} (set TC_COMMIT where the copy has no history of its own)"
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>&1 | sed 's/^/gpu: /' | tee -a "$summary"
 nvcc --version | tail -1 | sed 's/^/nvcc: /' | tee -a "$summary"
 
