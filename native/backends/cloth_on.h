@@ -163,12 +163,8 @@ public:
     double last_heat_seconds() const override { return heat_seconds_; }
 
     void set_heat_sources(const std::vector<HeatSource>& world) override {
-        std::vector<HeatSource> s(world);
-        for (HeatSource& q : s) q.c = q.c - anchor_;
-        Array<HeatSource> a(ex_.memory(), s.size());
-        a.upload(s);
-        heat_sources_ = std::move(a);
-        heat_source_count_ = s.size();
+        heat_sources_ = to_local(world);
+        heat_source_count_ = world.size();
         heat_on_ = true;
     }
     void set_temperatures(const float* in) override {
@@ -209,12 +205,8 @@ public:
     }
     void pull(uint32_t i, vec3 f) override { write_one(st_.force, i, f); }
     void set_spheres(const std::vector<Sphere>& world) override {
-        std::vector<Sphere> s(world);
-        for (Sphere& q : s) q.c = q.c - anchor_;
-        Array<Sphere> a(ex_.memory(), s.size());
-        a.upload(s);
-        spheres_ = std::move(a);
-        sphere_count_ = s.size();
+        spheres_ = to_local(world);
+        sphere_count_ = world.size();
         ++version_;
     }
 
@@ -276,6 +268,16 @@ public:
     }
 
 private:
+    // Objects with a centre c (colliders, heat sources) in the local frame,
+    // uploaded.
+    template <class T>
+    Array<T> to_local(const std::vector<T>& world) {
+        std::vector<T> s(world);
+        for (T& q : s) q.c = q.c - anchor_;
+        Array<T> a(ex_.memory(), s.size());
+        a.upload(s);
+        return a;
+    }
     void to_world(const Array<vec3>& a, vec3* out) const {
         a.download(out, st_.vertex_count);
         if (anchor_.x != 0.0f || anchor_.y != 0.0f || anchor_.z != 0.0f)

@@ -24,6 +24,18 @@ tc::SolverParams still_params() {
     return p;
 }
 
+// ... and heat that only diffuses and cools: shrinking and melting out of reach.
+tc::SolverParams diffusion_params(float diffusivity, float cooling, uint32_t iterations = 8) {
+    tc::SolverParams p = still_params();
+    p.heat_diffusivity = diffusivity;
+    p.heat_cooling = cooling;
+    p.ambient_temperature = 20;
+    p.melt_temperature = 1e6f;
+    p.shrink_temperature = 1e5f;
+    p.heat_iterations = iterations;
+    return p;
+}
+
 // Every vertex's temperature through the API of the cloth.
 std::vector<float> temperatures(const tc::Cloth& c) {
     std::vector<float> t(c.vertex_count());
@@ -84,12 +96,7 @@ double hole_boundary_distance(const tc::ClothSnapshot& s, vec3 centre, double r0
 
 TEST(Heat, CoolingWithoutDiffusionIsExactBackwardEuler) {
     auto be = backend_under_test();
-    tc::SolverParams p = still_params();
-    p.heat_diffusivity = 0;
-    p.heat_cooling = 0.5f;
-    p.ambient_temperature = 20;
-    p.melt_temperature = 1e6f;
-    p.shrink_temperature = 1e5f;
+    const tc::SolverParams p = diffusion_params(0, 0.5f);
     auto cloth = be->create_cloth(grid_mesh(8, 8, 0.2f, 3), p, tc::CutParams{});
     EXPECT_EQ(temperatures(*cloth), std::vector<float>(cloth->vertex_count(), 20.0f)) << "starts at ambient";
     cloth->set_temperatures(std::vector<float>(cloth->vertex_count(), 100.0f).data());
@@ -101,13 +108,7 @@ TEST(Heat, CoolingWithoutDiffusionIsExactBackwardEuler) {
 
 TEST(Heat, DiffusionStepMatchesADirectSolve) {
     auto be = backend_under_test();
-    tc::SolverParams p = still_params();
-    p.heat_diffusivity = 0.05f;
-    p.heat_cooling = 0.1f;
-    p.ambient_temperature = 20;
-    p.melt_temperature = 1e6f;
-    p.shrink_temperature = 1e5f;
-    p.heat_iterations = 64;
+    const tc::SolverParams p = diffusion_params(0.05f, 0.1f, 64);
     auto cloth = be->create_cloth(grid_mesh(16, 16, 0.24f, 7), p, tc::CutParams{});
     const uint32_t V = cloth->vertex_count();
     std::mt19937 rng(5);
@@ -139,12 +140,7 @@ TEST(Heat, DiffusionStepMatchesADirectSolve) {
 
 TEST(Heat, DiffusionKeepsTheMaximumPrincipleAndConservesHeat) {
     auto be = backend_under_test();
-    tc::SolverParams p = still_params();
-    p.heat_diffusivity = 0.05f;
-    p.heat_cooling = 0;
-    p.melt_temperature = 1e6f;
-    p.shrink_temperature = 1e5f;
-    p.heat_iterations = 32;
+    const tc::SolverParams p = diffusion_params(0.05f, 0, 32);
     auto cloth = be->create_cloth(grid_mesh(20, 20, 0.24f, 9), p, tc::CutParams{});
     const uint32_t V = cloth->vertex_count();
     const tc::ClothSnapshot s = cloth->snapshot();
