@@ -211,7 +211,8 @@ TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc);
 /* Advances by dt seconds (1e-6 <= dt <= 1), in desc.substeps substeps. On
  * TC_ERROR_DIVERGED the cloth is restored to its state before the call. With
  * desc.tear_strain set, the step may tear the cloth (new vertices and faces,
- * as a cut makes): read the counts again after it. */
+ * as a cut makes), and with heat on it may melt it (vertices and faces
+ * removed, see tc_cloth_set_heat_sources): read the counts again after it. */
 TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
 
 /* Pins hold a vertex at a world position (a hard constraint); pinning a
