@@ -85,10 +85,11 @@ public:
         pool_.run(uint32_t(chunks), [&](uint32_t c) { f(int(c)); });
     }
 
-    // out[i] = sum of in[0..i); returns the total. in and out may be the same.
-    // The same without reading the total back (it costs nothing here; on the
-    // GPU it saves a host sync where the caller knows or does not need it).
+    // The same as exclusive_scan without reading the total back (that costs
+    // nothing here; on the GPU it saves a host sync where the caller knows the
+    // total or does not need it).
     void exclusive_scan_no_total(const uint32_t* in, uint32_t* out, uint32_t n) { exclusive_scan(in, out, n); }
+    // out[i] = sum of in[0..i); returns the total. in and out may be the same.
     uint32_t exclusive_scan(const uint32_t* in, uint32_t* out, uint32_t n) {
         if (n == 0) return 0;
         launches_ += 2;
