@@ -56,8 +56,7 @@ Tethers build_tethers(Ex& ex, const ClothState& st) {
     // Ping-pong between (anchor, length, changed) and the _b copies. A sweep
     // can only shorten paths, and a vertex none of whose neighbours changed
     // in the last sweep would find what it has: it is skipped. The wave ends
-    // when a sweep changes nothing (checked every few sweeps: each check is a
-    // host sync).
+    // when a sweep changes nothing.
     uint32_t* as[2] = {t.anchor.data(), anchor_b.data()};
     float* ls[2] = {t.length.data(), length_b.data()};
     uint32_t* cs[2] = {changed_a.data(), changed_b.data()};
@@ -95,9 +94,10 @@ Tethers build_tethers(Ex& ex, const ClothState& st) {
             lout[v] = best_l;
         });
         cur ^= 1u;
-        if ((sweep % 8u) == 7u || sweep == V) {
-            if (ex.reduce_max(cs[cur], V) == 0) break;
-        }
+        // on the CPU a check is a loop; on the GPU a host sync, so there
+        // only every 16 sweeps (a wave runs hundreds on a large cloth)
+        const bool check = !Ex::is_device || (sweep % 16u) == 15u || sweep == V;
+        if (check && ex.reduce_max(cs[cur], V) == 0) break;
     }
     if (cur != 0) {
         t.anchor.copy_from(anchor_b, V);
