@@ -77,7 +77,7 @@ endif()
 if(TC_HAVE_CUDA)
   find_package(CUDAToolkit REQUIRED)
   target_compile_options(tearcloth_objects PRIVATE
-    $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --fmad=false -Xcompiler=-fvisibility=hidden>)
+    $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --fmad=false -Xcompiler=-fvisibility=hidden,-ffp-contract=off>)
   target_link_libraries(tearcloth_objects PUBLIC CUDA::cudart_static)
   target_compile_definitions(tearcloth_objects PUBLIC TC_HAVE_CUDA=1)
 endif()

@@ -178,8 +178,16 @@ TC_API const char* tc_status_string(tc_status status);
 TC_API const char* tc_last_error(void);
 
 TC_API void tc_context_desc_default(tc_context_desc* desc);
-TC_API void tc_cloth_desc_default(tc_cloth_desc* desc);
 TC_API void tc_grid_desc_default(tc_grid_desc* desc);
+/* Fills the first struct_size bytes of *desc (at most the library's own
+ * size) with the defaults and sets desc->struct_size to what it filled, so
+ * that no library writes past a struct of an older header. */
+TC_API void tc_cloth_desc_init(tc_cloth_desc* desc, uint32_t struct_size);
+/* tc_cloth_desc_default(&desc): the defaults for this header's struct. (The
+ * exported function of that name, which hosts built with the 1.0 header call,
+ * fills the 1.0 fields only.) */
+TC_API void(tc_cloth_desc_default)(tc_cloth_desc* desc);
+#define tc_cloth_desc_default(desc) tc_cloth_desc_init((desc), (uint32_t)sizeof *(desc))
 
 /* ---------------------------------------------------------------- context */
 

@@ -1,6 +1,7 @@
 // api_desc.cpp - defaults of the cloth and grid descs, and their translation
 // (with range checks) into the native parameter structs.
 #include <cmath>
+#include <cstring>
 
 #include "api_desc.h"
 
@@ -8,8 +9,10 @@ using namespace tc::api;
 
 extern "C" {
 
-TC_API void tc_cloth_desc_default(tc_cloth_desc* d) {
-    if (!d) return;
+TC_API void tc_cloth_desc_init(tc_cloth_desc* out, uint32_t struct_size) {
+    if (!out || struct_size < sizeof(uint32_t)) return;
+    tc_cloth_desc full;
+    tc_cloth_desc* d = &full;
     const tc::SolverParams sp;
     const tc::CutParams cp;
     *d = tc_cloth_desc{};
@@ -45,7 +48,13 @@ TC_API void tc_cloth_desc_default(tc_cloth_desc* d) {
     d->shrink_max = sp.shrink_max;
     d->heat_iterations = sp.heat_iterations;
     d->tether_scale = sp.tether_scale;
+    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
+    full.struct_size = n;
+    std::memcpy(out, &full, n);
 }
+
+// The 1.0 ABI's entry point: its hosts' struct ends at tear_per_step.
+TC_API void(tc_cloth_desc_default)(tc_cloth_desc* d) { tc_cloth_desc_init(d, TC_CLOTH_DESC_SIZE_1_0); }
 
 TC_API void tc_grid_desc_default(tc_grid_desc* g) {
     if (!g) return;
@@ -64,6 +73,8 @@ TC_API void tc_grid_desc_default(tc_grid_desc* g) {
 namespace tc::api {
 
 namespace {
+void full_cloth_defaults(tc_cloth_desc* d) { tc_cloth_desc_init(d, sizeof *d); }
+
 tc_status bad(const char* field, const char* rule) {
     return error(TC_ERROR_INVALID_ARGUMENT, std::string("tc_cloth_desc.") + field + " " + rule);
 }
@@ -71,7 +82,7 @@ tc_status bad(const char* field, const char* rule) {
 
 tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams& cp) {
     tc_cloth_desc d;
-    if (tc_status s = read_desc(in, d, tc_cloth_desc_default, "tc_cloth_desc", TC_CLOTH_DESC_SIZE_1_0)) return s;
+    if (tc_status s = read_desc(in, d, full_cloth_defaults, "tc_cloth_desc", TC_CLOTH_DESC_SIZE_1_0)) return s;
     const float fs[] = {d.density,          d.stretch_stiffness, d.bend_stiffness, d.strain_min,
                         d.strain_max,       d.damping,           d.gravity[0],     d.gravity[1],
                         d.gravity[2],       d.chebyshev_rho,     d.relaxation,     d.ground_height,

@@ -76,8 +76,10 @@ tc_status guarded(const char* function, F&& f) noexcept {
     if (!(c)) return ::tc::api::error(TC_ERROR_NULL_POINTER, std::string(::tc::api::current_function()) + ": cloth is NULL");     \
     ::tc::api::ClothObj* obj = ::tc::api::find_cloth(c);                                                     \
     if (!obj)                                                                                                \
-    return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                         \
-                            std::string(::tc::api::current_function()) + ": the cloth handle is not live (destroyed or never made)")
+        return ::tc::api::error(TC_ERROR_INVALID_HANDLE,                                                     \
+                                std::string(::tc::api::current_function()) +                                \
+                                    ": the cloth handle is not live (destroyed or never made)");             \
+    obj->impl->activate()
 
 // Checks a context handle and binds its object to `obj`.
 #define TC_REQUIRE_CONTEXT(c, obj)                                                                           \

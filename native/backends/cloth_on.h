@@ -89,6 +89,7 @@ public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
         : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)) {}
 
+    void activate() const override { ex_.activate(); }
     uint32_t vertex_count() const override { return st_.vertex_count; }
     uint32_t face_count() const override { return st_.face_count; }
 
@@ -135,6 +136,7 @@ public:
         if (heat_shrink(ex_, st_, heat_flags_, sp_)) {
             st_.con = build_constraints(ex_, st_, sp_);
             ++version_;
+            tethers_dirty_ = true;  // the paths shrank too
         }
         if (melt_pending(ex_, st_, heat_flags_, melt_isoline(sp_.melt_temperature))) {
             ClothState out = melt(ex_, st_, sp_, cp_);

@@ -44,6 +44,10 @@ class Cloth {
 public:
     virtual ~Cloth() = default;
 
+    // Makes the cloth's device current on the calling thread (a cloth may be
+    // used from any thread, one at a time); nothing on the CPU backend.
+    virtual void activate() const = 0;
+
     virtual uint32_t vertex_count() const = 0;
     virtual uint32_t face_count() const = 0;
 

@@ -47,6 +47,7 @@ public:
 class CpuExec {
 public:
     static constexpr bool is_device = false;
+    void activate() const {}
 
     explicit CpuExec(int threads) : threads_(threads > 0 ? threads : default_threads()), pool_(threads_) {}
 

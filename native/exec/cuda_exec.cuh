@@ -145,7 +145,7 @@ public:
     void count_launch() { ++launches_; }
     cudaStream_t stream() const { return stream_; }
     int device() const { return device_; }
-    void activate() { TC_CUDA(cudaSetDevice(device_)); }
+    void activate() const { TC_CUDA(cudaSetDevice(device_)); }
 
     template <class F>
     void for_each(uint32_t n, const F& f) {

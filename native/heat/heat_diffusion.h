@@ -21,14 +21,12 @@ struct HeatScratch {
     Array<float> cot;           // #F by 3: half the clamped cotangent at each corner
     Array<float> t0, ta, tb;    // #V: the step's start and the Jacobi iterates
     Array<float> source;        // #V: heat sources' rate at each vertex
+    // each array checked on its own: an allocation that failed halfway
+    // must not leave a short array behind for the next step
     void ensure(Memory& m, uint32_t V, uint32_t F) {
         if (cot.size() != 3 * size_t(F)) cot = Array<float>(m, 3 * size_t(F));
-        if (t0.size() != V) {
-            t0 = Array<float>(m, V);
-            ta = Array<float>(m, V);
-            tb = Array<float>(m, V);
-            source = Array<float>(m, V);
-        }
+        for (Array<float>* a : {&t0, &ta, &tb, &source})
+            if (a->size() != V) *a = Array<float>(m, V);
     }
 };
 

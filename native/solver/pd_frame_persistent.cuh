@@ -14,6 +14,8 @@
 
 #include <cooperative_groups.h>
 
+#include <atomic>
+
 #include "exec/cuda_exec.cuh"
 #include "solver/pd_step.h"
 
@@ -47,21 +49,26 @@ __global__ inline void tc_pd_frame_kernel(SubstepView q, uint32_t substeps) {
 constexpr uint32_t kPersistentBlock = 256;
 constexpr uint32_t kPersistentMaxElements = 32768;  // faces + edges (see pd_frame_persistent)
 inline uint32_t persistent_resident_blocks(int device) {
-    static int cached[64];
-    static bool known[64];
+    // per device, computed once (racing threads compute the same value);
+    // stored as the value + 1, 0 meaning not yet known
+    static std::atomic<uint32_t> cached[64];
     if (device < 0 || device >= 64) return 0;
-    if (!known[device]) {
-        int coop = 0, sms = 0, per_sm = 0;
+    uint32_t c = cached[device].load(std::memory_order_relaxed);
+    if (c == 0) {
+        int coop = 0, sms = 0, per_sm = 0, current = -1;
+        cudaGetDevice(&current);
         cudaDeviceGetAttribute(&coop, cudaDevAttrCooperativeLaunch, device);
         cudaDeviceGetAttribute(&sms, cudaDevAttrMultiProcessorCount, device);
-        if (cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, tc_pd_frame_kernel, kPersistentBlock, 0) !=
-            cudaSuccess)
+        // the occupancy query answers for the current device
+        if (current != device || cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, tc_pd_frame_kernel,
+                                                                               kPersistentBlock, 0) != cudaSuccess)
             per_sm = 0;
         cudaGetLastError();
-        cached[device] = coop ? sms * per_sm : 0;
-        known[device] = true;
+        if (current != device) return 0;  // ask again once this device is current
+        c = uint32_t(coop ? sms * per_sm : 0) + 1u;
+        cached[device].store(c, std::memory_order_relaxed);
     }
-    return uint32_t(cached[device]);
+    return c - 1u;
 }
 
 inline bool pd_frame_persistent(CudaExec& ex, ClothState& st, StepScratch& w, const SolverParams& p, float h,

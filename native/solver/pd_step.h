@@ -27,16 +27,11 @@ struct StepScratch {
     Array<vec3> hinge_force;   // #hinge terms, in vertex order (Constraints::hinge_slot)
     Array<uint32_t> bad;       // #V divergence flags
     void ensure(Memory& m, uint32_t V, uint32_t F, uint32_t H) {
-        if (s.size() != V) {
-            s = Array<vec3>(m, V);
-            x0 = Array<vec3>(m, V);
-            x_frame = Array<vec3>(m, V);
-            v_frame = Array<vec3>(m, V);
-            xa = Array<vec3>(m, V);
-            xb = Array<vec3>(m, V);
-            xc = Array<vec3>(m, V);
-            bad = Array<uint32_t>(m, V);
-        }
+        // each array checked on its own: an allocation that failed halfway
+        // must not leave a short array behind for the next step
+        for (Array<vec3>* a : {&s, &x0, &x_frame, &v_frame, &xa, &xb, &xc})
+            if (a->size() != V) *a = Array<vec3>(m, V);
+        if (bad.size() != V) bad = Array<uint32_t>(m, V);
         if (corner_force.size() != 3 * size_t(F)) corner_force = Array<vec3>(m, 3 * size_t(F));
         if (hinge_force.size() != H) hinge_force = Array<vec3>(m, H);
     }

@@ -46,12 +46,16 @@ Tethers build_tethers(Ex& ex, const ClothState& st) {
     const uint32_t* faces = st.faces.data();
     const uint32_t* coff = st.topo.corner_offsets.data();
     const uint32_t* corners = st.topo.corners.data();
-    // rest length of each face's edge from corner k to corners k+1 and k+2
+    // rest length of each face's edge from corner k to corners k+1 and k+2,
+    // as heat has shrunk it (the mean of its ends' factors)
     float* cl = corner_len.data();
+    const float* S = st.shrink.data();
     ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
         for (uint32_t k = 0; k < 3; ++k)
-            for (uint32_t j = 1; j < 3; ++j)
-                cl[6 * f + 2 * k + (j - 1)] = length(X[faces[3 * f + (k + j) % 3]] - X[faces[3 * f + k]]);
+            for (uint32_t j = 1; j < 3; ++j) {
+                const uint32_t a = faces[3 * f + k], b = faces[3 * f + (k + j) % 3];
+                cl[6 * f + 2 * k + (j - 1)] = length(X[b] - X[a]) * (0.5f * (S[a] + S[b]));
+            }
     });
     // Ping-pong between (anchor, length, changed) and the _b copies. A sweep
     // can only shorten paths, and a vertex none of whose neighbours changed

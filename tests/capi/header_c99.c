@@ -53,7 +53,8 @@ int main(void) {
     EXPECT(d.struct_size == sizeof(tc_cloth_desc));
     EXPECT(g.struct_size == sizeof(tc_grid_desc));
     tc_context_desc_default(NULL);
-    tc_cloth_desc_default(NULL);
+    (tc_cloth_desc_default)(NULL);
+    tc_cloth_desc_init(NULL, 0);
     tc_grid_desc_default(NULL);
 
     EXPECT(tc_context_create(NULL, NULL) == TC_ERROR_NULL_POINTER);

@@ -105,3 +105,26 @@ TEST_CASE("a version 1.0 cloth desc gets the heat defaults", "[heat][struct_size
     step(c, 3);
     CHECK(all_finite(positions(c)));
 }
+
+TEST_CASE("the 1.0 defaults function writes no byte past the 1.0 struct", "[desc][struct_size]") {
+    // a host built with the 1.0 header calls the exported tc_cloth_desc_default
+    // on its smaller struct: nothing past it may change
+    alignas(8) unsigned char buf[sizeof(tc_cloth_desc) + 8];
+    std::memset(buf, 0xab, sizeof buf);
+    (tc_cloth_desc_default)(reinterpret_cast<tc_cloth_desc*>(buf));
+    for (size_t i = TC_CLOTH_DESC_SIZE_1_0; i < sizeof buf; ++i) REQUIRE(buf[i] == 0xab);
+    tc_cloth_desc d;
+    std::memcpy(&d, buf, TC_CLOTH_DESC_SIZE_1_0);
+    CHECK(d.struct_size == TC_CLOTH_DESC_SIZE_1_0);
+    CHECK(d.density == 0.2f);
+    // this header's macro fills the whole struct, and tc_cloth_desc_init no more than asked
+    std::memset(buf, 0xab, sizeof buf);
+    tc_cloth_desc_default(reinterpret_cast<tc_cloth_desc*>(buf));
+    for (size_t i = sizeof(tc_cloth_desc); i < sizeof buf; ++i) REQUIRE(buf[i] == 0xab);
+    std::memcpy(&d, buf, sizeof d);
+    CHECK(d.struct_size == sizeof(tc_cloth_desc));
+    CHECK(d.tether_scale == 1.1f);
+    std::memset(buf, 0xab, sizeof buf);
+    tc_cloth_desc_init(reinterpret_cast<tc_cloth_desc*>(buf), 12);
+    for (size_t i = 12; i < sizeof buf; ++i) REQUIRE(buf[i] == 0xab);
+}

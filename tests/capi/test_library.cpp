@@ -173,7 +173,8 @@ TEST_CASE("tc_cloth_desc_default", "[defaults]") {
     CHECK(d.max_speed == Approx(1000.0f));
     CHECK(d.cut_snap == Approx(0.1f));
     CHECK(d.cut_face_margin == Approx(0.1f));
-    tc_cloth_desc_default(nullptr);  // must not crash
+    (tc_cloth_desc_default)(nullptr);  // must not crash
+    tc_cloth_desc_init(nullptr, sizeof(tc_cloth_desc));
 }
 
 TEST_CASE("tc_grid_desc_default", "[defaults]") {
