@@ -130,3 +130,22 @@ TEST(Tethers, FollowCutsAndLeaveCutOffPiecesFree) {
         }
     EXPECT_GT(free, 100);
 }
+
+TEST(Tethers, ShrinkWithTheCloth) {
+    auto be = make_test_backend();
+    tc::SolverParams p;
+    p.heat_diffusivity = 0;
+    p.heat_cooling = 0;
+    const tc::HostMesh m = jittered_grid(12, 0.2f, 9);
+    auto cloth = be->create_cloth(m, p, tc::CutParams{});
+    cloth->pin(12 * 13, m.positions[12 * 13]);
+    cloth->step(1.0f / 60.0f);
+    const std::vector<float> before = cloth->snapshot().tether_length;
+    // uniformly at 185 degrees: the rest size shrinks to 1 - 0.3 * (185 - 120) / 130 = 0.85
+    cloth->set_temperatures(std::vector<float>(cloth->vertex_count(), 185.0f).data());
+    cloth->step(1.0f / 60.0f);
+    cloth->step(1.0f / 60.0f);
+    const tc::ClothSnapshot s = cloth->snapshot();
+    ASSERT_EQ(s.tether_length.size(), before.size());
+    for (size_t v = 0; v < before.size(); ++v) EXPECT_NEAR(s.tether_length[v], 0.85f * before[v], 1e-5f);
+}
