@@ -91,10 +91,12 @@ struct Bench {
         return c;
     }
 
-    double timed_step(tc::Cloth& c, std::vector<double>& launches) {
+    // The solve's time; a tethers' rebuild (after a cut) is added to tethers.
+    double timed_step(tc::Cloth& c, std::vector<double>& launches, std::vector<double>* tethers = nullptr) {
         const uint64_t l0 = be->stats().launches;
         c.step(1.0f / 60.0f);
         launches.push_back(double(be->stats().launches - l0));
+        if (tethers && c.last_tether_seconds() > 0) tethers->push_back(c.last_tether_seconds());
         return c.last_step_seconds();
     }
 
@@ -119,15 +121,18 @@ struct Bench {
             std::printf("%-6s %-22s (missing %s)\n", name.c_str(), label.c_str(), file.c_str());
             return;
         }
-        std::vector<double> steps, cuts, frames, launches;
+        std::vector<double> steps, cuts, frames, launches, tethers;
         CutSamples cs;
         uint32_t faces = uint32_t(m.faces.size() / 3), V = 0, E = 0;
         for (int r = 0; r < opt.reps; ++r) {
             auto c = curtain(m);
             for (int w = 0; w < 5; ++w) c->step(1.0f / 60.0f);
             for (int f = 0; f < 6 + 20; ++f) {
-                const double s = timed_step(*c, launches);
+                const double s = timed_step(*c, launches, f > 0 ? &tethers : nullptr);
                 steps.push_back(s);
+                // a frame: the tethers' rebuild the previous cut asked for, the
+                // step, this frame's cut
+                if (f > 0 && f <= 6) frames.back() += c->last_tether_seconds();
                 if (f < 6) {
                     const double k = timed_cut(*c, tcb::scene16_knife(f), true, cs);
                     cuts.push_back(k);
@@ -137,9 +142,11 @@ struct Bench {
             V = c->vertex_count();
             E = uint32_t(c->snapshot().edges.size() / 2);
         }
-        const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames);
+        const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames),
+                      te = tcb::summarize(tethers);
         const double floor = double(params().substeps) * opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
         print_row(label, faces, st, &ct, &fr, floor, tcb::summarize(launches).median);
+        std::printf("%-6s %-22s %9s tethers' rebuild after a cut: %.3f ms\n", name.c_str(), "", "", te.median * 1e3);
         out.push_back(json{{"backend", name},
                            {"scene", label},
                            {"faces", faces},
@@ -149,6 +156,7 @@ struct Bench {
                            {"step_floor_ms", floor * 1e3},
                            {"cut", cs.to_json()},
                            {"cut_floor_ms", 2 * state_bytes(V, faces, E) / bandwidth * 1e3},
+                           {"tether_rebuild", summary_json(te)},
                            {"frame_with_cut", summary_json(fr)}});
     }
 
@@ -163,8 +171,9 @@ struct Bench {
         CutSamples cs;
         const int F = opt.frames;
         std::vector<tc::vec3> pos;
+        std::vector<double> tethers;
         for (int f = 0; f < F; ++f) {
-            const double s = timed_step(*c, launches);
+            const double s = timed_step(*c, launches, &tethers) + c->last_tether_seconds();
             // the drag follows the cloth: at the height of its middle, as the
             // user would aim (one read-back, as a renderer does every frame)
             pos.resize(c->vertex_count());
@@ -183,12 +192,15 @@ struct Bench {
         const uint32_t faces = uint32_t(m.faces.size() / 3);
         const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames);
         print_row("17 drag cut", faces, st, &ct, &fr, 0, tcb::summarize(launches).median);
+        std::printf("%-6s %-22s %9s (step includes the tethers' rebuild after each cut: %.3f ms)\n", name.c_str(), "",
+                    "", tcb::summarize(tethers).median * 1e3);
         out.push_back(json{{"backend", name},
                            {"scene", "17 drag cut"},
                            {"faces", faces},
                            {"iterations", opt.iterations}, {"substeps", params().substeps},
                            {"frames", F},
-                           {"step", summary_json(st)},
+                           {"step_with_tether_rebuild", summary_json(st)},
+                           {"tether_rebuild", summary_json(tcb::summarize(tethers))},
                            {"cut", cs.to_json()},
                            {"frame_with_cut", summary_json(fr)}});
     }

@@ -114,8 +114,8 @@ public:
         Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
         SolverParams local = sp_;
         local.ground_height -= anchor_.y;
+        const Tethers* teth = tethers();  // timed on its own (last_tether_seconds)
         ex_.stamp(8);
-        const Tethers* teth = tethers();
         pd_begin(ex_, st_, scratch_);
         if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth))
             ex_.run_graph(graph_, graph_key(h), [&] {
@@ -151,17 +151,22 @@ public:
     // The tethers of the current pins and topology, rebuilt after either
     // changed; null when the cloth has none.
     const Tethers* tethers() {
+        tether_seconds_ = 0;
         if (sp_.tether_scale <= 0.0f) return nullptr;
         if (tethers_dirty_) {
+            ex_.stamp(16);
             tethers_on_ = ex_.reduce_max(st_.pinned.data(), st_.vertex_count) != 0;
             if (tethers_on_) tethers_ = build_tethers(ex_, st_);
             tethers_dirty_ = false;
             ++version_;
+            ex_.stamp(17);
+            tether_seconds_ = ex_.seconds(16, 17);
         }
         return tethers_on_ ? &tethers_ : nullptr;
     }
 
     uint32_t melts() const override { return melts_; }
+    double last_tether_seconds() const override { return tether_seconds_; }
     double last_heat_seconds() const override { return heat_seconds_; }
 
     void set_heat_sources(const std::vector<HeatSource>& world) override {
@@ -323,6 +328,7 @@ private:
     bool heat_on_ = false;
     Tethers tethers_;
     bool tethers_dirty_ = true, tethers_on_ = false;
+    double tether_seconds_ = 0;
     uint32_t melts_ = 0;
     double heat_seconds_ = 0;
 };

@@ -76,6 +76,8 @@ public:
     // the seconds the last step spent on heat (diffusion, shrink, melt).
     virtual uint32_t melts() const = 0;
     virtual double last_heat_seconds() const = 0;
+    // Seconds the last step spent rebuilding tethers (0 if it did not).
+    virtual double last_tether_seconds() const = 0;
 
     // Read-back into host buffers of vertex_count() (or 3 * face_count()) entries.
     virtual void read_positions(vec3* out) const = 0;

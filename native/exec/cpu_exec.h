@@ -47,6 +47,9 @@ public:
 class CpuExec {
 public:
     static constexpr bool is_device = false;
+    // Timing slots: 0-7, 10, 11 a cut's phases; 8, 9 the step; 12, 13 heat;
+    // 14, 15 the bandwidth probe; 16, 17 the tethers' rebuild.
+    static constexpr int kStampSlots = 18;
     void activate() const {}
 
     explicit CpuExec(int threads) : threads_(threads > 0 ? threads : default_threads()), pool_(threads_) {}
@@ -157,7 +160,7 @@ private:
     uint64_t launches_ = 0;
     ThreadPool pool_;
     HostMemory mem_;
-    std::chrono::steady_clock::time_point stamps_[16];
+    std::chrono::steady_clock::time_point stamps_[kStampSlots];
 };
 
 }  // namespace tc

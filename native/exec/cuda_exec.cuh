@@ -281,7 +281,7 @@ private:
     size_t scratch_bytes_ = 0;
     uint32_t* scalars_ = nullptr;
     void* pinned_ = nullptr;
-    cudaEvent_t events_[16] = {};
+    cudaEvent_t events_[18] = {};  // the slots of CpuExec::kStampSlots
 };
 
 }  // namespace tc
