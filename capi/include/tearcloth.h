@@ -148,7 +148,8 @@ typedef struct tc_cloth_desc {
                                   tether_scale times its shortest rest path (over edges)
                                   to the nearest pin (times tear_strain when tearing is on),
                                   so that a hanging cloth of any resolution does not sag like
-                                  rubber; 0 = no tethers, else >= 1; default 1.1 */
+                                  rubber; pieces cut off from every pin have none;
+                                  0 = no tethers, else >= 1; default 1.1 */
 } tc_cloth_desc;
 
 /* The size of tc_cloth_desc in version 1.0, the smallest struct_size accepted. */
@@ -185,7 +186,8 @@ TC_API void tc_grid_desc_default(tc_grid_desc* desc);
 TC_API void tc_cloth_desc_init(tc_cloth_desc* desc, uint32_t struct_size);
 /* tc_cloth_desc_default(&desc): the defaults for this header's struct. (The
  * exported function of that name, which hosts built with the 1.0 header call,
- * fills the 1.0 fields only.) */
+ * fills the 1.0 fields only; a host binding the library by symbol, from C# or
+ * any FFI, calls tc_cloth_desc_init(&desc, sizeof desc) instead.) */
 TC_API void(tc_cloth_desc_default)(tc_cloth_desc* desc);
 #define tc_cloth_desc_default(desc) tc_cloth_desc_init((desc), (uint32_t)sizeof *(desc))
 
