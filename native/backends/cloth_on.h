@@ -11,6 +11,7 @@
 #include "core/cloth_state.h"
 #include "core/error.h"
 #include "heat/heat_diffusion.h"
+#include "heat/heat_pending.h"
 #include "heat/heat_shrink.h"
 #include "heat/melt.h"
 #include "remesh/cut_mesh.h"
@@ -128,22 +129,23 @@ public:
         if (sp_.tear_strain > 0.0f && st_.face_count) tear();
     }
 
-    // Diffusion and cooling, then shrinking (new rest frames once a face has
-    // shrunk by 1 %), then melting where the isoline has moved.
+    // Diffusion and cooling, then shrinking, then what that leaves to do
+    // (heat_pending: one host sync): a melt, or new rest frames.
     void heat(float dt) {
         ex_.stamp(12);
         heat_diffusion(ex_, st_, heat_, HeatSourcesView{heat_sources_.data(), uint32_t(heat_source_count_)}, sp_, dt);
-        if (heat_shrink(ex_, st_, heat_flags_, sp_)) {
-            st_.con = build_constraints(ex_, st_, sp_);
-            ++version_;
-            tethers_dirty_ = true;  // the paths shrank too
-        }
-        if (melt_pending(ex_, st_, heat_flags_, melt_isoline(sp_.melt_temperature))) {
-            ClothState out = melt(ex_, st_, sp_, cp_);
+        heat_shrink(ex_, st_, sp_);
+        const uint32_t due = heat_pending(ex_, st_, heat_flags_, sp_);
+        if (due == kHeatMelt) {
+            ClothState out = melt(ex_, st_, sp_, cp_);  // with new constraints for the shrink too
             st_ = std::move(out);
-            ++version_;
             ++melts_;
-            tethers_dirty_ = true;
+        } else if (due == kHeatNewFrames) {
+            st_.con = build_constraints(ex_, st_, sp_);
+        }
+        if (due != kHeatNothing) {
+            ++version_;
+            tethers_dirty_ = true;  // new topology, or the paths shrank
         }
         ex_.stamp(13);
         heat_seconds_ = ex_.seconds(12, 13);

@@ -3,7 +3,7 @@
 // edge crossings instead of a knife's) and the hot side is removed, so the
 // melted hole has a smooth rim rather than a jagged one of whole triangles.
 //
-//   melt_pending : one thread per face: is any face's centre on the hot side?
+// When a melt is due is heat_pending.h's question.
 //   melt         : isoline crossings (snapped, see kMeltSnap) -> face_cutinfo
 //                  -> refine_mesh -> keep the faces whose centre is not hot ->
 //                  keep_faces -> topology and constraints.
@@ -36,23 +36,6 @@ TC_HD TC_INLINE uint32_t isoline_crossing(float ta, float tb, float tm, float sn
     if ((ta > tm) == (tb > tm)) return kEdgeUncut;
     t = fminf(fmaxf((tm - ta) / (tb - ta), 0.0f), 1.0f);
     return t < snap ? kEdgeSnapLo : (t > 1.0f - snap ? kEdgeSnapHi : kEdgeCutPoint);
-}
-
-// A melt is due once some face's centre has passed the isoline. (Remeshing
-// whenever the isoline crossed an edge anywhere would slice the rim faces
-// again every frame as the heat creeps on, and grow the mesh without end.)
-template <class Ex>
-uint32_t melt_pending(Ex& ex, const ClothState& st, Array<uint32_t>& flags, float tm) {
-    const uint32_t F = st.face_count;
-    if (F == 0) return 0;
-    if (flags.size() < F) flags = Array<uint32_t>(ex.memory(), F);
-    uint32_t* fl = flags.data();
-    const uint32_t* faces = st.faces.data();
-    const float* T = st.temperature.data();
-    ex.for_each(F, [=] TC_HD(uint32_t f) {
-        fl[f] = (T[faces[3 * f]] + T[faces[3 * f + 1]] + T[faces[3 * f + 2]]) * (1.0f / 3.0f) > tm ? 1u : 0u;
-    });
-    return ex.reduce_sum(fl, F);
 }
 
 // Crossings of the isoline within this fraction of a node pass through the
