@@ -14,6 +14,7 @@
 #include "heat/heat_pending.h"
 #include "heat/heat_shrink.h"
 #include "heat/melt.h"
+#include "remesh/crack_tips.h"
 #include "remesh/cut_mesh.h"
 #include "solver/build_constraints.h"
 #include "solver/pd_step.h"
@@ -73,6 +74,16 @@ ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp, vec3 
     return st;
 }
 
+// The mean rest length of the mesh's edges (each inner edge counted twice):
+// the scale of a crack's step.
+inline float mean_edge_length(const HostMesh& m) {
+    double sum = 0;
+    for (size_t f = 0; f + 2 < m.faces.size(); f += 3)
+        for (int k = 0; k < 3; ++k)
+            sum += length(m.positions[m.faces[f + (k + 1) % 3]] - m.positions[m.faces[f + k]]);
+    return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size()));
+}
+
 template <class T>
 void write_one(Array<T>& a, uint32_t i, const T& value) {
     a.memory()->to_space(a.data() + i, &value, sizeof(T));
@@ -88,7 +99,10 @@ template <class Ex>
 class ClothOn final : public Cloth {
 public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
-        : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)) {}
+        : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)),
+          edge_(mean_edge_length(m)), fresh_limit_(st_.vertex_count) {
+        tips_.init(ex.memory());
+    }
 
     void activate() const override { ex_.activate(); }
     uint32_t vertex_count() const override { return st_.vertex_count; }
@@ -126,7 +140,7 @@ public:
         ex_.stamp(9);
         step_seconds_ = ex_.seconds(8, 9);
         if (heat_on_) heat(dt);
-        if (sp_.tear_strain > 0.0f && st_.face_count) tear();
+        if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt);
     }
 
     // Diffusion and cooling, then shrinking, then what that leaves to do
@@ -140,6 +154,8 @@ public:
             ClothState out = melt(ex_, st_, sp_, cp_);  // with new constraints for the shrink too
             st_ = std::move(out);
             ++melts_;
+            tips_.clear();  // vertex ids shifted
+            fresh_limit_ = fresh_limit_ < st_.vertex_count ? fresh_limit_ : st_.vertex_count;
         } else if (due == kHeatNewFrames) {
             st_.con = build_constraints(ex_, st_, sp_);
         }
@@ -182,20 +198,53 @@ public:
     }
     void read_temperatures(float* out) const override { st_.temperature.download(out, st_.vertex_count); }
 
-    // Tears where the stretch passes the threshold, one cut a tear (in the
-    // rest shape, the local frame: no anchor shift).
-    void tear() {
-        Knife knife;
-        for (uint32_t i = 0; i < sp_.tear_per_step && find_tear(ex_, st_, sp_.tear_strain, knife); ++i) {
-            CutResult r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_);
-            if (r.faces_cut == 0) break;
+    // Tearing (tear/find_tear.h): while the budget of crack length allows
+    // (tear_speed), the loaded crack tip runs on by one mean edge length, or,
+    // where no tip is loaded, a new crack starts at the face stretched most.
+    // Each tear is a cut in the rest shape (the local frame: no anchor shift)
+    // from a vertex; its far end is the crack's new tip.
+    void tear(float dt) {
+        const float step = edge_;
+        const float cap = step * float(sp_.tear_per_step);
+        tear_budget_ = fminf(tear_budget_ + sp_.tear_speed * dt, cap);
+        for (uint32_t i = 0; i < sp_.tear_per_step && tear_budget_ >= step; ++i) {
+            Knife knife;
+            int from = -1;
+            if (!loaded_tip(step, knife, from) &&
+                !find_new_tear(ex_, st_, sp_.tear_strain, fresh_limit_, step, knife))
+                break;
+            const uint32_t pair = tips_.free_pair();
+            CutResult r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
+            if (from >= 0) tips_.consume(from);  // run on, or stuck: either way this tip is done
+            if (r.faces_cut == 0) continue;
             st_ = std::move(r.state);
+            tips_.record(pair, knife.start_vertex == kNone, vec3{0, 0, 0}, true, vec3{0, 0, 0}, TipSpace::tear);
+            tear_budget_ -= step;
             ++version_;
             ++tears_;
             tethers_dirty_ = true;
         }
     }
-    uint32_t tears() const override { return tears_; }
+    // The crack tip loaded most past tear_strain, as a knife from its vertex
+    // along its tear line; false if none is.
+    bool loaded_tip(float step, Knife& knife, int& slot) {
+        Array<TipLoad> loads(ex_.memory(), CrackTips::kSlots);
+        tip_loads(ex_, st_, tips_.slots(), CrackTips::kSlots, loads.data());
+        const std::vector<TipLoad> h = loads.to_vector();
+        float best = sp_.tear_strain;
+        slot = -1;
+        for (uint32_t s = 0; s < CrackTips::kSlots; ++s)
+            if (tips_.live(s) && h[s].stretch > best) {
+                best = h[s].stretch;
+                slot = int(s);
+            }
+        if (slot < 0) return false;
+        const TipLoad& t = h[slot];
+        const vec3 pts[2] = {t.at, t.at + t.line * step};
+        knife = knife_from_blade(pts, 2, t.normal * step);
+        knife.start_vertex = read_tip(ex_, st_, tips_.slots(), uint32_t(slot), true).vertex;
+        return knife.start_vertex != kNone;
+    }    uint32_t tears() const override { return tears_; }
     double last_step_seconds() const override { return step_seconds_; }
 
     void pin(uint32_t i, vec3 world_target) override {
@@ -230,13 +279,61 @@ public:
     void read_uvs(vec2* out) const override { st_.uv.download(out, st_.vertex_count); }
     void read_indices(uint32_t* out) const override { st_.faces.download(out, 3 * size_t(st_.face_count)); }
 
+    // A cut, going on from the crack tips its ends were given at (see
+    // remesh/crack_tips.h): such an end is moved onto the tip's vertex, where
+    // the cloth is now. A stroke on from a tip that stays within half an edge
+    // of it cuts nothing yet: the tip waits for the knife to move on.
     uint32_t cut(const Knife& world_knife, bool rest_space) override {
-        Knife knife = world_knife;
+        Knife knife = without_repeats(world_knife);
+        if (knife.size() < 2) return 0;
         for (vec3& q : knife.a) q = q - anchor_;
         for (vec3& q : knife.b) q = q - anchor_;
-        CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_);
-        if (r.faces_cut == 0) return 0;
+        const TipSpace space = knife.screen ? TipSpace::screen : rest_space ? TipSpace::rest : TipSpace::world;
+        const uint32_t n = knife.size();
+        vec3 first = knife.given.empty() ? vec3{0, 0, 0} : knife.given.front();
+        const vec3 last = knife.given.empty() ? vec3{0, 0, 0} : knife.given.back();
+        int from[2] = {knife.given.empty() ? -1 : tips_.match(first, space),
+                       knife.given.empty() ? -1 : tips_.match(last, space)};
+        for (int end = 0; end < 2; ++end) {
+            if (from[end] < 0) continue;
+            const TipAt t = read_tip(ex_, st_, tips_.slots(), uint32_t(from[end]), rest_space);
+            if (t.vertex == kNone) {
+                tips_.consume(from[end]);  // the end lay outside the cloth: never a tip
+                from[end] = -1;
+                continue;
+            }
+            const uint32_t j = end == 0 ? 0 : n - 1;
+            const vec3 shift = t.at - (knife.a[j] + knife.b[j]) * 0.5f;
+            knife.a[j] = knife.a[j] + shift;
+            knife.b[j] = knife.b[j] + shift;
+            (end == 0 ? knife.start_vertex : knife.end_vertex) = t.vertex;
+            if (from[1 - end] < 0 && within(knife, t.at, 0.5f * edge_)) {
+                tips_.move(from[end], end == 0 ? last : first);
+                return 0;
+            }
+        }
+        if (from[0] < 0) {
+            tips_.prepend_held(knife, space);
+            first = knife.given.front();
+        }
+        const uint32_t pair = tips_.free_pair();
+        CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.pair_slots(pair));
+        if (r.faces_cut == 0) {
+            // off the cloth, or back along the crack: the crack ends here;
+            // a stroke from no tip is held for the next one
+            for (int end = 0; end < 2; ++end)
+                if (from[end] >= 0) tips_.consume(from[end]);
+            if (from[0] < 0 && from[1] < 0)
+                tips_.hold(knife, space);
+            else
+                tips_.drop_held();
+            return 0;
+        }
+        tips_.drop_held();
         st_ = std::move(r.state);  // the commit: the old state is released only now
+        for (int end = 0; end < 2; ++end)
+            if (from[end] >= 0) tips_.consume(from[end]);
+        tips_.record(pair, from[0] < 0, first, from[1] < 0, last, space);
         ++version_;
         tethers_dirty_ = true;
         return r.faces_cut;
@@ -277,6 +374,17 @@ public:
     }
 
 private:
+    // True if every line of the knife's ribbon passes within d of p.
+    static bool within(const Knife& k, vec3 p, float d) {
+        for (uint32_t j = 0; j < k.size(); ++j) {
+            const vec3 u = k.b[j] - k.a[j], r = p - k.a[j];
+            const float uu = dot(u, u);
+            const vec3 off = uu > 0.0f ? r - u * (dot(r, u) / uu) : r;
+            if (!(dot(off, off) < d * d)) return false;
+        }
+        return true;
+    }
+
     // Objects with a centre c (colliders, heat sources) in the local frame,
     // uploaded.
     template <class T>
@@ -333,6 +441,10 @@ private:
     double tether_seconds_ = 0;
     uint32_t melts_ = 0;
     double heat_seconds_ = 0;
+    CrackTips tips_;
+    float edge_;                 // mean rest edge length at creation: a crack's step
+    uint32_t fresh_limit_;       // vertices below it were not made by cuts or tears
+    float tear_budget_ = 0.0f;   // crack length the tears may still run this step
 };
 
 }  // namespace tc

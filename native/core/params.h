@@ -33,6 +33,9 @@ struct SolverParams {
     // through, perpendicular to it; at most tear_per_step tears a step. 0 = off.
     float tear_strain = 0.0f;
     uint32_t tear_per_step = 1;
+    // How fast a crack runs (m/s): each step a loaded tip moves on by one mean
+    // edge length while tear_speed * dt (accumulated) allows.
+    float tear_speed = 3.0f;
     // Heat (active once a heat source or a temperature field is set): implicit
     // diffusion over the rest shape, Newton cooling towards the ambient
     // temperature, shrinking between shrink_temperature and melt_temperature

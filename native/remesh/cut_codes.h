@@ -30,6 +30,9 @@ enum : uint32_t {
 //   bits 10-15 edge votes, 2 bits per local edge k: bit 0 the part of Ek at
 //              N(k+1) is a CutEdge, bit 1 the part at N(k+2); an edge without
 //              CutPoint is voted whole (both bits)
+//   bits 16-17 the knife's start (16) or end (17) lies in the face: its face
+//              CutPoint is the tip a later stroke goes on from
+enum : uint32_t { kFaceTipStart = 1u << 16, kFaceTipEnd = 1u << 17 };
 struct FaceCode {
     TC_HD static uint32_t cp_mask(uint32_t c) { return c & 7u; }
     TC_HD static bool face_cp(uint32_t c) { return (c >> 3) & 1u; }

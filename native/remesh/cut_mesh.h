@@ -28,17 +28,43 @@ struct CutResult {
     ClothState state;
 };
 
+// tips_out (optional, 2 entries in the backend's memory): written when the
+// knife cut something, with the final vertices at the knife's start and end
+// where those lie inside the cloth (kNone elsewhere, and at an end the knife
+// was given as a vertex): the crack tips a later stroke goes on from.
+// The inner segments (in the backend's memory at p, q) and the vertices the
+// knife starts and ends at, with the knife's surface there.
+inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inner, const vec3* p, const vec3* q) {
+    SegmentsView v;
+    v.p = p;
+    v.q = q;
+    v.count = static_cast<uint32_t>(inner.p.size());
+    v.start_line = inner.start_line;
+    v.end_line = inner.end_line;
+    v.start_vertex = k.start_vertex;
+    v.end_vertex = k.end_vertex;
+    const uint32_t n = k.size();
+    if (n >= 2) {
+        auto mid = [&](uint32_t j) { return (k.a[j] + k.b[j]) * 0.5f; };
+        v.start_way = mid(1) - mid(0);
+        v.start_normal = cross(k.b[0] - k.a[0], v.start_way);
+        v.end_way = mid(n - 2) - mid(n - 1);
+        v.end_normal = cross(k.b[n - 1] - k.a[n - 1], v.end_way);
+    }
+    return v;
+}
+
 template <class Ex>
 CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_space, const CutParams& cp,
-                   const SolverParams& sp, CutTimings& tm) {
+                   const SolverParams& sp, CutTimings& tm, uint32_t* tips_out = nullptr) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
     CutResult res;
     ex.stamp(0);
 
     // the knife in one upload: ribbon a, ribbon b, inner segments p, q
-    std::vector<vec3> hp, hq;
-    knife_inner_segments(knife, hp, hq);
+    const InnerSegments inner = knife_inner_segments(knife);
+    const std::vector<vec3>&hp = inner.p, &hq = inner.q;
     std::vector<vec3> packed(knife.a);
     packed.insert(packed.end(), knife.b.begin(), knife.b.end());
     packed.insert(packed.end(), hp.begin(), hp.end());
@@ -56,12 +82,11 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
 
     Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, F + 1);
     Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
-    edge_crossings(ex, E, st.topo.edges.data(), pos, KnifeView{ka, kb, knife.size()}, snap, est.data(),
-                   et.data());
+    edge_crossings(ex, E, st.topo.edges.data(), pos,
+                   KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
     ex.stamp(1);
     face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), est.data(), et.data(), pos,
-                 SegmentsView{ksp, ksq, static_cast<uint32_t>(hp.size())}, margin, code.data(),
-                 fbary.data());
+                 knife_segments_view(knife, inner, ksp, ksq), margin, code.data(), fbary.data());
     edge_cut_bits(ex, E, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(),
                   code.data(), ebits.data());
     Array<uint32_t> cutflag(mem, F);
@@ -84,11 +109,11 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     }
 
     const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci);
+    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out);
     ex.stamp(3);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
     ex.stamp(4);
-    WedgeMap wm = node_wedges(ex, V, rm, rt);
+    WedgeMap wm = node_wedges(ex, V, rm, rt, tips_out);
     ex.stamp(5);
 
     // final vertex attributes: each copies the refined vertex it came from;

@@ -9,6 +9,7 @@
 #pragma once
 
 #include "core/math.h"
+#include "core/topology.h"
 #include "remesh/cut_codes.h"
 #include "remesh/segment_triangle.h"
 
@@ -18,13 +19,19 @@ struct KnifeView {
     const vec3* a;
     const vec3* b;
     uint32_t points;  // ribbon points; quads = points - 1
+    // Vertices the knife starts and ends at (kNone if none): crossings
+    // within snap of them are the knife leaving or reaching them, not cuts.
+    uint32_t start_vertex = kNone, end_vertex = kNone;
 };
 
 template <class Ex>
 void edge_crossings(Ex& ex, uint32_t E, const uint32_t* edges, const vec3* pos, KnifeView knife, float snap,
                     uint32_t* status, float* param) {
     ex.for_each(E, [=] TC_HD(uint32_t e) {
-        const vec3 p = pos[edges[2 * e]], q = pos[edges[2 * e + 1]];
+        const uint32_t lo = edges[2 * e], hi = edges[2 * e + 1];
+        const vec3 p = pos[lo], q = pos[hi];
+        const bool lo_fixed = lo == knife.start_vertex || lo == knife.end_vertex;
+        const bool hi_fixed = hi == knife.start_vertex || hi == knife.end_vertex;
         float sum = 0.0f;
         uint32_t hits = 0;
         for (uint32_t j = 0; j + 1 < knife.points; ++j) {
@@ -32,11 +39,13 @@ void edge_crossings(Ex& ex, uint32_t E, const uint32_t* edges, const vec3* pos, 
             float t, u, v;
             // The two triangles of the quad share the diagonal a0-b1; a crossing
             // on it is seen twice and averages to itself.
-            if (segment_triangle(p, q, a0, b0, b1, t, u, v)) {
+            if (segment_triangle(p, q, a0, b0, b1, t, u, v) && !(lo_fixed && t < snap) &&
+                !(hi_fixed && t > 1.0f - snap)) {
                 sum += t;
                 ++hits;
             }
-            if (segment_triangle(p, q, a0, b1, a1, t, u, v)) {
+            if (segment_triangle(p, q, a0, b1, a1, t, u, v) && !(lo_fixed && t < snap) &&
+                !(hi_fixed && t > 1.0f - snap)) {
                 sum += t;
                 ++hits;
             }

@@ -10,16 +10,36 @@
 #pragma once
 
 #include "core/math.h"
+#include "core/topology.h"
 #include "remesh/cut_codes.h"
 #include "remesh/segment_triangle.h"
 
 namespace tc {
 
+// The knife's inner segments (knife_inner_segments) and the vertices it
+// starts or ends at exactly (ports of every face around them).
 struct SegmentsView {
-    const vec3* p;
-    const vec3* q;
-    uint32_t count;
+    const vec3* p = nullptr;
+    const vec3* q = nullptr;
+    uint32_t count = 0;
+    uint32_t start_line = kNone, end_line = kNone;
+    uint32_t start_vertex = kNone, end_vertex = kNone;
+    // At each of those vertices, the normal of the knife's surface there and
+    // the way along the knife from the vertex: the vertex is a port of the
+    // face the knife leaves it through (or reaches it from), and of no other.
+    vec3 start_normal{0, 0, 0}, start_way{0, 0, 0}, end_normal{0, 0, 0}, end_way{0, 0, 0};
 };
+
+// True if the knife's surface (normal kn), followed from corner m of the face
+// the way `way` goes, runs into the face (between its two sides at m).
+TC_HD TC_INLINE bool knife_enters_corner(const vec3 P[3], uint32_t m, vec3 kn, vec3 way) {
+    const vec3 e1 = P[(m + 1) % 3] - P[m], e2 = P[(m + 2) % 3] - P[m];
+    const vec3 nf = cross(e1, e2);
+    vec3 d = cross(kn, nf);
+    if (dot(d, way) < 0.0f) d = d * -1.0f;
+    const float tol = 1e-4f * length(d) * fmaxf(length(e1), length(e2)) * length(nf);
+    return dot(cross(e1, d), nf) >= -tol && dot(cross(d, e2), nf) >= -tol && dot(d, d) > 0.0f;
+}
 
 TC_HD TC_INLINE uint32_t popcount3(uint32_t m) { return (m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u); }
 
@@ -49,14 +69,19 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
                     if (n[m] == node) nodes |= 1u << m;
             }
         }
-        for (uint32_t m = 0; m < 3; ++m)
+        const vec3 P[3] = {pos[n[0]], pos[n[1]], pos[n[2]]};
+        for (uint32_t m = 0; m < 3; ++m) {
+            if ((n[m] == segs.start_vertex && knife_enters_corner(P, m, segs.start_normal, segs.start_way)) ||
+                (n[m] == segs.end_vertex && knife_enters_corner(P, m, segs.end_normal, segs.end_way)))
+                nodes |= 1u << m;
             if ((nodes >> m) & 1u) pb[m] += 1.0f;
+        }
         const uint32_t ports = popcount3(cps) + popcount3(nodes);
 
         // tips, turns and depth limits of the knife inside the face
-        const vec3 A = pos[n[0]], B = pos[n[1]], C = pos[n[2]];
+        const vec3 A = P[0], B = P[1], C = P[2];
         float ib[3] = {0.0f, 0.0f, 0.0f};
-        uint32_t inner = 0;
+        uint32_t inner = 0, tips = 0;
         for (uint32_t i = 0; i < segs.count; ++i) {
             float t, u, v;
             if (segment_triangle(segs.p[i], segs.q[i], A, B, C, t, u, v)) {
@@ -64,6 +89,8 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
                 ib[1] += u;
                 ib[2] += v;
                 ++inner;
+                if (i == segs.start_line) tips |= kFaceTipStart;
+                if (i == segs.end_line) tips |= kFaceTipEnd;
             }
         }
 
@@ -83,6 +110,9 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
                 s += c[i];
             }
             for (int i = 0; i < 3; ++i) fb[i] = s > 0.0f ? margin + (1.0f - 3.0f * margin) * c[i] / s : 1.0f / 3.0f;
+            // a tip only where the knife ends in a face it entered once: where
+            // it also left the face (ending on its border), the crack is through
+            if (ports == 1) code |= tips;
         } else if (ports == 2) {
             if (popcount3(cps) == 2) {
                 const uint32_t k = (~cps) & 7u;  // the edge without CutPoint

@@ -13,7 +13,38 @@ Knife knife_from_blade(const vec3* points, uint32_t count, vec3 blade) {
         k.a.push_back(points[i] - blade);
         k.b.push_back(points[i] + blade);
     }
+    k.given.assign(points, points + count);
     return k;
+}
+
+Knife without_repeats(const Knife& k) {
+    auto same = [](vec3 p, vec3 q) {
+        const float tol = 1e-6f * fmaxf(1.0f, fmaxf(fabsf(p.x), fmaxf(fabsf(p.y), fabsf(p.z))));
+        return fabsf(p.x - q.x) <= tol && fabsf(p.y - q.y) <= tol && fabsf(p.z - q.z) <= tol;
+    };
+    Knife out = k;
+    out.a.clear();
+    out.b.clear();
+    std::vector<vec3> given;
+    for (uint32_t j = 0; j < k.size(); ++j) {
+        if (!out.a.empty() && same(out.a.back(), k.a[j]) && same(out.b.back(), k.b[j])) {
+            // a repeat: dropped, but the knife's last pair replaces the one
+            // it repeats (unless that is the first: then it is a point)
+            if (j + 1 < k.size() || out.a.size() == 1) continue;
+            out.a.pop_back();
+            out.b.pop_back();
+            if (!given.empty()) given.pop_back();
+        }
+        out.a.push_back(k.a[j]);
+        out.b.push_back(k.b[j]);
+        if (j < k.given.size()) given.push_back(k.given[j]);
+    }
+    if (!k.given.empty()) {
+        given.front() = k.given.front();
+        given.back() = k.given.back();
+    }
+    out.given = given.size() == out.a.size() ? given : k.given;
+    return out;
 }
 
 namespace {
@@ -79,19 +110,20 @@ bool knife_from_screen(const float view_proj[16], const vec2* pts, uint32_t coun
         if (!unproject(inv, pts[i].x, pts[i].y, -1.0, n) || !unproject(inv, pts[i].x, pts[i].y, 1.0, f)) return false;
         k.a.push_back(n);
         k.b.push_back(f);
+        k.given.push_back(vec3{pts[i].x, pts[i].y, 0.0f});
     }
+    k.screen = true;
     out = std::move(k);
     return true;
 }
 
-void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3>& q) {
+InnerSegments knife_inner_segments(const Knife& k) {
+    InnerSegments s;
     const uint32_t n = k.size();
-    p.clear();
-    q.clear();
-    if (n < 2) return;
+    if (n < 2) return s;
     auto line = [&](uint32_t j) {
-        p.push_back(k.a[j]);
-        q.push_back(k.b[j]);
+        s.p.push_back(k.a[j]);
+        s.q.push_back(k.b[j]);
     };
     auto normal = [&](uint32_t j) {
         const vec3 d = (k.a[j + 1] + k.b[j + 1]) * 0.5f - (k.a[j] + k.b[j]) * 0.5f;
@@ -99,16 +131,23 @@ void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3
         const float l = length(c);
         return l > 0.0f ? c * (1.0f / l) : c;
     };
-    line(0);
+    if (k.start_vertex == kNone) {
+        s.start_line = uint32_t(s.p.size());
+        line(0);
+    }
     for (uint32_t j = 1; j + 1 < n; ++j)
         if (dot(normal(j - 1), normal(j)) < 0.99996f) line(j);  // turns by more than about half a degree
-    line(n - 1);
-    for (uint32_t j = 0; j + 1 < n; ++j) {
-        p.push_back(k.a[j]);
-        q.push_back(k.a[j + 1]);
-        p.push_back(k.b[j]);
-        q.push_back(k.b[j + 1]);
+    if (k.end_vertex == kNone) {
+        s.end_line = uint32_t(s.p.size());
+        line(n - 1);
     }
+    for (uint32_t j = 0; j + 1 < n; ++j) {
+        s.p.push_back(k.a[j]);
+        s.q.push_back(k.a[j + 1]);
+        s.p.push_back(k.b[j]);
+        s.q.push_back(k.b[j + 1]);
+    }
+    return s;
 }
 
 }  // namespace tc

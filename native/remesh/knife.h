@@ -8,16 +8,31 @@
 #include <vector>
 
 #include "core/math.h"
+#include "core/topology.h"
 
 namespace tc {
 
 struct Knife {
     std::vector<vec3> a, b;
+    // The points as the host gave them (a blade's polyline, a drag's NDC
+    // points with z = 0): where a later stroke that goes on from this one
+    // starts (remesh/crack_tips.h).
+    std::vector<vec3> given;
+    bool screen = false;
+    // Vertices the knife's first and last pairs pass through exactly: a stroke
+    // that goes on from a crack tip starts at the tip's vertex, which then
+    // acts as a node the knife passes through, with no CutPoint of its own.
+    uint32_t start_vertex = kNone, end_vertex = kNone;
     uint32_t size() const { return static_cast<uint32_t>(a.size()); }
 };
 
 // points: #P polyline points; the ribbon is points -/+ blade.
 Knife knife_from_blade(const vec3* points, uint32_t count, vec3 blade);
+
+// The knife without pairs that repeat the one before (a mouse that did not
+// move between two samples): a segment of no length has no direction to cut
+// along. The first and last given points stay, for crack_tips to match.
+Knife without_repeats(const Knife& k);
 
 // view_proj: column-major 4x4; points_ndc: #P (x, y) pairs. The ribbon joins the
 // near-plane and far-plane points of each camera ray. Returns false when the
@@ -25,8 +40,15 @@ Knife knife_from_blade(const vec3* points, uint32_t count, vec3 blade);
 bool knife_from_screen(const float view_proj[16], const vec2* points_ndc, uint32_t count, Knife& out);
 
 // Segments whose crossings with a face put a CutPoint inside it: the knife's
-// two ends, the ribbon lines where the knife turns, and its two rails (the
-// depth limits of the blade). #S segments p[i] -> q[i] out.
-void knife_inner_segments(const Knife& k, std::vector<vec3>& p, std::vector<vec3>& q);
+// two ends (not where it starts or ends at a vertex), the ribbon lines where
+// the knife turns, and its two rails (the depth limits of the blade).
+// #S segments p[i] -> q[i] out; the start line's and the end line's indices
+// (kNone where there is none), so that the faces holding the knife's tips are
+// known.
+struct InnerSegments {
+    std::vector<vec3> p, q;
+    uint32_t start_line = kNone, end_line = kNone;
+};
+InnerSegments knife_inner_segments(const Knife& k);
 
 }  // namespace tc

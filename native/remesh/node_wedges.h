@@ -21,8 +21,11 @@ struct WedgeMap {
     Array<uint32_t> is_original; // #V' 1 for the first wedge of an old vertex
 };
 
+// tips (optional, 2 entries in the backend's memory): refined vertex ids,
+// turned in place into the final id of their first wedge (kNone stays).
 template <class Ex>
-WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, const Topology& rt) {
+WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, const Topology& rt,
+                     uint32_t* tips = nullptr) {
     Memory& mem = ex.memory();
     const uint32_t V = old_vertex_count, R = rm.vertex_count, C = 3 * rm.face_count, E = rt.edge_count;
     const uint32_t* off = rt.corner_offsets.data();
@@ -84,6 +87,11 @@ WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, c
         ex_n[r] = r < V ? (w > 0 ? w - 1 : 0) : w;
     });
     const uint32_t added = ex.exclusive_scan(ex_n, ex_n, R + 1);
+    if (tips)
+        ex.for_each(2, [=] TC_HD(uint32_t i) {
+            const uint32_t r = tips[i];
+            if (r != kNone) tips[i] = r < V ? r : V + ex_n[r];
+        });
 
     WedgeMap m;
     m.vertex_count = V + added;

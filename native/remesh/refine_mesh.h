@@ -9,6 +9,7 @@
 #pragma once
 
 #include "core/cloth_state.h"
+#include "exec/atomics.h"
 #include "remesh/face_split.h"
 
 namespace tc {
@@ -33,8 +34,11 @@ struct RefineTotals {
     uint32_t ecp, fcp, sub;
 };
 
+// tips_out (optional, 2 entries in the backend's memory): the refined vertex
+// of the face CutPoint where the knife starts and where it ends (the lowest
+// where several faces hold one, kNone where none does).
 template <class Ex>
-RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
+RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_t* tips_out = nullptr) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
     Array<uint32_t> ecp(mem, E + 1), fcp(mem, F + 1), nsub(mem, F + 1);
@@ -128,6 +132,16 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci) {
         rtg[i] = vec3{0.0f, 0.0f, 0.0f};
         rf[i] = vec3{0.0f, 0.0f, 0.0f};
     });
+    if (tips_out) {
+        ex.for_each(2, [=] TC_HD(uint32_t i) { tips_out[i] = kNone; });
+        ex.for_each(F, [=] TC_HD(uint32_t f) {
+            const uint32_t c = code[f];
+            if (!FaceCode::face_cp(c)) return;
+            const uint32_t i = fcp_base + fcp_i[f];
+            if (c & kFaceTipStart) atomic_min(tips_out, i);
+            if (c & kFaceTipEnd) atomic_min(tips_out + 1, i);
+        });
+    }
 
     ex.stamp(11);  // new nodes done
 

@@ -1,11 +1,9 @@
-// find_tear.h - where the cloth tears under load: the face stretched most
-// past the threshold, and the line through it perpendicular to its principal
-// stretch (in the rest shape), so that the tear goes through faces along the
-// direction the stress dictates rather than along existing edges. The tear
-// itself is a cut (remesh/cut_mesh.h) along that line.
-//
-// In:  a ClothState, the threshold on the largest principal stretch.
-// Out: the rest-space knife of the tear, or false if no face passes it.
+// find_tear.h - where the cloth tears under load. A tear is a crack: it runs
+// on from its tips (remesh/crack_tips.h) while the stress ahead of them passes
+// the threshold, and a new crack starts only where no tip is loaded, at the
+// face stretched most. Either way the crack goes through faces, perpendicular
+// to the largest principal stretch, in the rest shape; the tear itself is a
+// cut (remesh/cut_mesh.h) that starts at a vertex.
 #pragma once
 
 #include "core/cloth_state.h"
@@ -15,95 +13,187 @@
 
 namespace tc {
 
+// Face f's largest principal stretch and the rest-space direction of the
+// line it would tear along (unit, perpendicular to the stretch, in the face's
+// plane); 0 for a degenerate face.
+TC_HD TC_INLINE float face_tear_line(uint32_t f, const uint32_t* faces, const vec3* x, const vec3* X,
+                                     const float* dinv, vec3& line) {
+    vec2 G[3];
+    triangle_gradients(dinv + 4 * f, G);
+    const uint32_t a = faces[3 * f], b = faces[3 * f + 1], c = faces[3 * f + 2];
+    const vec3 xs[3] = {x[a], x[b], x[c]};
+    vec3 c0, c1;
+    deformation(xs, G, c0, c1);
+    float vx, vy;
+    const float s1 = principal_stretch(c0, c1, vx, vy);
+    const vec3 e1 = X[b] - X[a], e2 = X[c] - X[a];
+    const vec3 n = cross(e1, e2);
+    const float nl = length(n), l1 = length(e1);
+    line = vec3{0.0f, 0.0f, 0.0f};
+    if (!(nl > 0.0f) || !(l1 > 0.0f) || !is_finite(s1)) return 0.0f;
+    const vec3 nn = n * (1.0f / nl), u = e1 * (1.0f / l1), w = cross(nn, u);
+    line = cross(nn, u * vx + w * vy);
+    const float ll = length(line);
+    if (!(ll > 0.0f)) return 0.0f;
+    line = line * (1.0f / ll);
+    return s1;
+}
+
+// The load on one crack tip: the largest stretch of the faces within two
+// rings of the tip vertex, the tear line there, pointing ahead of the crack
+// (away from the crack's last edge), and the tip's rest position.
+struct TipLoad {
+    float stretch;  // 0 where the slot holds no tip
+    vec3 at;
+    vec3 line;
+    vec3 normal;  // of the rest shape at the tip (unit)
+};
+
+// slots: #S tip vertex ids (kNone where empty), in the backend's memory.
 template <class Ex>
-bool find_tear(Ex& ex, const ClothState& st, float threshold, Knife& out) {
+void tip_loads(Ex& ex, const ClothState& st, const uint32_t* slots, uint32_t S, TipLoad* out) {
+    const uint32_t V = st.vertex_count;
+    const uint32_t* faces = st.faces.data();
+    const uint32_t* off = st.topo.corner_offsets.data();
+    const uint32_t* corners = st.topo.corners.data();
+    const uint32_t* fe = st.topo.face_edges.data();
+    const uint32_t* ef = st.topo.edge_faces.data();
+    const vec3* x = st.x.data();
+    const vec3* X = st.rest.data();
+    const float* dinv = st.con.face_dinv.data();
+    ex.for_each(S, [=] TC_HD(uint32_t s) {
+        TipLoad r{0.0f, vec3{0.0f, 0.0f, 0.0f}, vec3{0.0f, 0.0f, 0.0f}, vec3{0.0f, 0.0f, 0.0f}};
+        const uint32_t v = slots[s];
+        if (v >= V) {
+            out[s] = r;
+            return;
+        }
+        r.at = X[v];
+        // behind the tip: the crack's last edge, whose far end sits on both
+        // sides of the crack (two boundary edges from the tip)
+        vec3 back{0.0f, 0.0f, 0.0f};
+        float best = 0.0f;
+        vec3 best_line{0.0f, 0.0f, 0.0f}, best_c{0.0f, 0.0f, 0.0f};
+        for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
+            const uint32_t f = corners[i] / 3, k = corners[i] % 3;
+            r.normal = r.normal + cross(X[faces[3 * f + 1]] - X[faces[3 * f]], X[faces[3 * f + 2]] - X[faces[3 * f]]);
+            for (uint32_t side = 1; side <= 2; ++side) {
+                const uint32_t e = fe[3 * f + (k + side) % 3];  // the side from v to corner k + 3 - side
+                if (ef[2 * e + 1] == kNone) back = back + (X[faces[3 * f + (k + 3 - side) % 3]] - X[v]);
+            }
+            for (uint32_t j = 0; j < 3; ++j) {
+                const uint32_t w = faces[3 * f + j];
+                for (uint32_t i2 = off[w]; i2 < off[w + 1]; ++i2) {
+                    const uint32_t g = corners[i2] / 3;
+                    vec3 line;
+                    const float s1 = face_tear_line(g, faces, x, X, dinv, line);
+                    if (s1 > best) {
+                        best = s1;
+                        best_line = line;
+                        best_c = (X[faces[3 * g]] + X[faces[3 * g + 1]] + X[faces[3 * g + 2]]) * (1.0f / 3.0f);
+                    }
+                }
+            }
+        }
+        // ahead is away from the crack; without a crack edge (a stale slot),
+        // towards the face loaded most
+        const vec3 ahead = dot(back, back) > 0.0f ? back * -1.0f : best_c - X[v];
+        const float nl = length(r.normal);
+        r.normal = nl > 0.0f ? r.normal * (1.0f / nl) : vec3{0.0f, 0.0f, 1.0f};
+        r.stretch = best;
+        r.line = dot(best_line, ahead) < 0.0f ? best_line * -1.0f : best_line;
+        out[s] = r;
+    });
+}
+
+// The face a new crack starts in, as find_new_tear reads it back.
+struct TearFace {
+    vec3 line, centre, corner[3];
+    uint32_t vertex[3], on_boundary[3];
+};
+
+// Where a new crack starts: the face stretched most past the threshold among
+// faces of vertices below fresh_limit (faces a cut or tear made are left to
+// their cracks' tips). The knife runs from a boundary vertex of the face (the
+// crack then opens at once) inwards for `step`, or else is a slit of
+// `step` through the face's centre; false if no face passes.
+template <class Ex>
+bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh_limit, float step, Knife& out) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
     Array<uint32_t> key(mem, F), best(mem, 1), boundary(mem, V);
     uint32_t* k = key.data();
     const vec3* x = st.x.data();
+    const vec3* X = st.rest.data();
     const uint32_t* faces = st.faces.data();
     const float* dinv = st.con.face_dinv.data();
     ex.for_each(F, [=] TC_HD(uint32_t f) {
-        vec2 G[3];
-        triangle_gradients(dinv + 4 * f, G);
-        const vec3 xs[3] = {x[faces[3 * f]], x[faces[3 * f + 1]], x[faces[3 * f + 2]]};
-        vec3 c0, c1;
-        deformation(xs, G, c0, c1);
-        float vx, vy;
-        const float s1 = principal_stretch(c0, c1, vx, vy);
+        vec3 line;
+        const float s1 = face_tear_line(f, faces, x, X, dinv, line);
+        const bool fresh = faces[3 * f] < fresh_limit && faces[3 * f + 1] < fresh_limit && faces[3 * f + 2] < fresh_limit;
         // a stretch >= 0 orders like its float bits
         uint32_t bits;
         memcpy(&bits, &s1, sizeof bits);
-        k[f] = (s1 > threshold && is_finite(s1)) ? bits : 0u;
+        k[f] = (fresh && s1 > threshold) ? bits : 0u;
     });
     const uint32_t top = ex.reduce_max(k, F);
     if (top == 0) return false;
     // the lowest-numbered face of the largest stretch: deterministic
     uint32_t* b = best.data();
-    ex.for_each(1, [=] TC_HD(uint32_t) { *b = 0xffffffffu; });
+    ex.for_each(1, [=] TC_HD(uint32_t) { *b = kNone; });
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         if (k[f] == top) atomic_min(b, f);
     });
-    const uint32_t f = ex.read(b);
-
-    // vertices on the boundary (a border or an earlier tear) start the tear
-    // there, so that it goes on from a crack tip instead of beside it
     uint32_t* bd = boundary.data();
     const uint32_t* edges = st.topo.edges.data();
     const uint32_t* ef = st.topo.edge_faces.data();
     boundary.set_zero();
     ex.for_each(E, [=] TC_HD(uint32_t e) {
-        if (ef[2 * e + 1] != 0xffffffffu) return;
+        if (ef[2 * e + 1] != kNone) return;
         bd[edges[2 * e]] = 1u;
         bd[edges[2 * e + 1]] = 1u;
     });
-
-    uint32_t tri[3], on_boundary[3];
-    float di[4];
-    vec3 X[3], xc[3];
-    st.faces.memory()->to_host(tri, faces + 3 * f, sizeof tri);
-    st.faces.memory()->to_host(di, dinv + 4 * f, sizeof di);
-    for (int i = 0; i < 3; ++i) {
-        st.rest.memory()->to_host(&X[i], st.rest.data() + tri[i], sizeof(vec3));
-        st.x.memory()->to_host(&xc[i], x + tri[i], sizeof(vec3));
-        st.faces.memory()->to_host(&on_boundary[i], bd + tri[i], sizeof(uint32_t));
-    }
-    // principal direction in the rest frame (u along the first edge, w in
-    // the plane), and the tear line perpendicular to it
-    vec2 G[3];
-    triangle_gradients(di, G);
-    vec3 c0, c1;
-    deformation(xc, G, c0, c1);
-    float vx, vy;
-    principal_stretch(c0, c1, vx, vy);
-    const vec3 e1 = X[1] - X[0], e2 = X[2] - X[0];
-    const vec3 n = cross(e1, e2);
-    const float nl = length(n), l1 = length(e1);
-    if (!(nl > 0.0f) || !(l1 > 0.0f)) return false;
-    const vec3 nn = n * (1.0f / nl), u = e1 * (1.0f / l1), w = cross(nn, u);
-    const vec3 d = u * vx + w * vy;
-    const vec3 t = cross(nn, d);
-    const float h = fmaxf(fmaxf(l1, length(e2)), length(X[2] - X[1]));
-    const vec3 centre = (X[0] + X[1] + X[2]) * (1.0f / 3.0f);
-
-    // from a boundary vertex of the face (the one nearest the line through the
-    // centre) across the face; else through the centre, ending in the faces beside
-    vec3 p0 = centre - t * h, p1 = centre + t * h;
+    // the face's line, centre and boundary corners in one read
+    Array<TearFace> found(mem, 1);
+    TearFace* fo = found.data();
+    ex.for_each(1, [=] TC_HD(uint32_t) {
+        const uint32_t f = *b;
+        face_tear_line(f, faces, x, X, dinv, fo->line);
+        fo->centre = vec3{0.0f, 0.0f, 0.0f};
+        for (uint32_t i = 0; i < 3; ++i) {
+            const uint32_t v = faces[3 * f + i];
+            fo->vertex[i] = v;
+            fo->corner[i] = X[v];
+            fo->on_boundary[i] = bd[v];
+            fo->centre = fo->centre + X[v] * (1.0f / 3.0f);
+        }
+    });
+    const TearFace h = found.to_vector()[0];
+    if (!(dot(h.line, h.line) > 0.0f)) return false;
+    const vec3 n = cross(h.corner[1] - h.corner[0], h.corner[2] - h.corner[0]);
+    const vec3 blade = n * (step / fmaxf(length(n), 1e-30f));
+    // from the boundary corner nearest the line through the centre
+    int from = -1;
     float nearest = 1e30f;
     for (int i = 0; i < 3; ++i) {
-        if (!on_boundary[i]) continue;
-        const vec3 r = X[i] - centre;
-        const float off = length(r - t * dot(r, t));
+        if (!h.on_boundary[i]) continue;
+        const vec3 r = h.corner[i] - h.centre;
+        const float off = length(r - h.line * dot(r, h.line));
         if (off < nearest) {
             nearest = off;
-            const float side = dot(r, t) > 0.0f ? -1.0f : 1.0f;  // go from the vertex through the face
-            p0 = X[i] - t * (side * 0.05f * h);
-            p1 = X[i] + t * (side * 1.5f * h);
+            from = i;
         }
     }
-    const vec3 pts[2] = {p0, p1};
-    out = knife_from_blade(pts, 2, nn * h);
+    if (from >= 0) {
+        const vec3 p = h.corner[from];
+        const vec3 dir = dot(h.centre - p, h.line) < 0.0f ? h.line * -1.0f : h.line;  // inwards
+        const vec3 pts[2] = {p, p + dir * step};
+        out = knife_from_blade(pts, 2, blade);
+        out.start_vertex = h.vertex[from];
+    } else {
+        const vec3 pts[2] = {h.centre - h.line * (0.5f * step), h.centre + h.line * (0.5f * step)};
+        out = knife_from_blade(pts, 2, blade);
+    }
     return true;
 }
 
