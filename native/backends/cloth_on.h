@@ -210,8 +210,9 @@ public:
         for (uint32_t i = 0; i < sp_.tear_per_step && tear_budget_ >= step; ++i) {
             Knife knife;
             int from = -1;
-            if (!loaded_tip(step, knife, from) &&
-                !find_new_tear(ex_, st_, sp_.tear_strain, fresh_limit_, step, knife))
+            const Held held = tethers_on_ ? Held{tethers_.anchor.data(), uint32_t(tethers_.anchor.size())} : Held{};
+            if (!loaded_tip(held, step, knife, from) &&
+                !find_new_tear(ex_, st_, sp_.tear_strain, fresh_limit_, held, step, knife))
                 break;
             const uint32_t pair = tips_.free_pair();
             CutResult r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
@@ -227,9 +228,9 @@ public:
     }
     // The crack tip loaded most past tear_strain, as a knife from its vertex
     // along its tear line; false if none is.
-    bool loaded_tip(float step, Knife& knife, int& slot) {
+    bool loaded_tip(Held held, float step, Knife& knife, int& slot) {
         Array<TipLoad> loads(ex_.memory(), CrackTips::kSlots);
-        tip_loads(ex_, st_, tips_.slots(), CrackTips::kSlots, loads.data());
+        tip_loads(ex_, st_, tips_.slots(), CrackTips::kSlots, held, loads.data());
         const std::vector<TipLoad> h = loads.to_vector();
         float best = sp_.tear_strain;
         slot = -1;

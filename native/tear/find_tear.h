@@ -39,6 +39,22 @@ TC_HD TC_INLINE float face_tear_line(uint32_t f, const uint32_t* faces, const ve
     return s1;
 }
 
+// Which vertices may tear: those a tether holds to a pin (a piece that came
+// off every pin falls freely and tears no more), or all without tethers.
+// Vertices at or past `count` (made since the tethers were built) may.
+struct Held {
+    const uint32_t* anchor = nullptr;  // #count tether anchors (kNone: free), or null
+    uint32_t count = 0;
+    TC_HD bool face(const uint32_t* faces, uint32_t f) const {
+        if (!anchor) return true;
+        for (uint32_t k = 0; k < 3; ++k) {
+            const uint32_t v = faces[3 * f + k];
+            if (v < count && anchor[v] == kNone) return false;
+        }
+        return true;
+    }
+};
+
 // The load on one crack tip: the largest stretch of the faces within two
 // rings of the tip vertex, the tear line there, pointing ahead of the crack
 // (away from the crack's last edge), and the tip's rest position.
@@ -51,7 +67,7 @@ struct TipLoad {
 
 // slots: #S tip vertex ids (kNone where empty), in the backend's memory.
 template <class Ex>
-void tip_loads(Ex& ex, const ClothState& st, const uint32_t* slots, uint32_t S, TipLoad* out) {
+void tip_loads(Ex& ex, const ClothState& st, const uint32_t* slots, uint32_t S, Held held, TipLoad* out) {
     const uint32_t V = st.vertex_count;
     const uint32_t* faces = st.faces.data();
     const uint32_t* off = st.topo.corner_offsets.data();
@@ -72,8 +88,6 @@ void tip_loads(Ex& ex, const ClothState& st, const uint32_t* slots, uint32_t S, 
         // behind the tip: the crack's last edge, whose far end sits on both
         // sides of the crack (two boundary edges from the tip)
         vec3 back{0.0f, 0.0f, 0.0f};
-        float best = 0.0f;
-        vec3 best_line{0.0f, 0.0f, 0.0f}, best_c{0.0f, 0.0f, 0.0f};
         for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
             const uint32_t f = corners[i] / 3, k = corners[i] % 3;
             r.normal = r.normal + cross(X[faces[3 * f + 1]] - X[faces[3 * f]], X[faces[3 * f + 2]] - X[faces[3 * f]]);
@@ -81,27 +95,47 @@ void tip_loads(Ex& ex, const ClothState& st, const uint32_t* slots, uint32_t S, 
                 const uint32_t e = fe[3 * f + (k + side) % 3];  // the side from v to corner k + 3 - side
                 if (ef[2 * e + 1] == kNone) back = back + (X[faces[3 * f + (k + 3 - side) % 3]] - X[v]);
             }
+        }
+        const float bl = length(back);
+        const vec3 fwd = bl > 0.0f ? back * (-1.0f / bl) : vec3{0.0f, 0.0f, 0.0f};
+        // the load ahead of the tip: faces of its two rings not behind it
+        float best = 0.0f;
+        vec3 best_line{0.0f, 0.0f, 0.0f}, best_c{0.0f, 0.0f, 0.0f};
+        for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
+            const uint32_t f = corners[i] / 3;
             for (uint32_t j = 0; j < 3; ++j) {
                 const uint32_t w = faces[3 * f + j];
                 for (uint32_t i2 = off[w]; i2 < off[w + 1]; ++i2) {
                     const uint32_t g = corners[i2] / 3;
+                    if (!held.face(faces, g)) continue;
+                    const vec3 c = (X[faces[3 * g]] + X[faces[3 * g + 1]] + X[faces[3 * g + 2]]) * (1.0f / 3.0f);
+                    if (dot(c - X[v], fwd) < 0.0f) continue;
                     vec3 line;
                     const float s1 = face_tear_line(g, faces, x, X, dinv, line);
                     if (s1 > best) {
                         best = s1;
                         best_line = line;
-                        best_c = (X[faces[3 * g]] + X[faces[3 * g + 1]] + X[faces[3 * g + 2]]) * (1.0f / 3.0f);
+                        best_c = c;
                     }
                 }
             }
         }
         // ahead is away from the crack; without a crack edge (a stale slot),
         // towards the face loaded most
-        const vec3 ahead = dot(back, back) > 0.0f ? back * -1.0f : best_c - X[v];
+        const vec3 ahead = bl > 0.0f ? fwd : best_c - X[v];
         const float nl = length(r.normal);
         r.normal = nl > 0.0f ? r.normal * (1.0f / nl) : vec3{0.0f, 0.0f, 1.0f};
         r.stretch = best;
         r.line = dot(best_line, ahead) < 0.0f ? best_line * -1.0f : best_line;
+        // a crack turns by at most 45 degrees a step: one that turned more
+        // would curl back into itself and cut out crumbs
+        const float c45 = 0.70710678f;
+        if (bl > 0.0f && dot(r.line, fwd) < c45) {
+            vec3 side = r.line - fwd * dot(r.line, fwd);
+            const float sl = length(side);
+            side = sl > 0.0f ? side * (1.0f / sl) : cross(r.normal, fwd);
+            r.line = fwd * c45 + side * c45;
+        }
         out[s] = r;
     });
 }
@@ -113,28 +147,38 @@ struct TearFace {
 };
 
 // Where a new crack starts: the face stretched most past the threshold among
-// faces of vertices below fresh_limit (faces a cut or tear made are left to
-// their cracks' tips). The knife runs from a boundary vertex of the face (the
+// held faces of vertices below fresh_limit (faces a cut or tear made are left
+// to their cracks' tips). The knife runs from a boundary vertex of the face (the
 // crack then opens at once) inwards for `step`, or else is a slit of
 // `step` through the face's centre; false if no face passes.
 template <class Ex>
-bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh_limit, float step, Knife& out) {
+bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh_limit, Held held, float step,
+                   Knife& out) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
-    Array<uint32_t> key(mem, F), best(mem, 1), boundary(mem, V);
+    Array<uint32_t> key(mem, F), best(mem, 1), boundary(mem, V), near(mem, V);
     uint32_t* k = key.data();
     const vec3* x = st.x.data();
     const vec3* X = st.rest.data();
     const uint32_t* faces = st.faces.data();
     const float* dinv = st.con.face_dinv.data();
+    // vertices of faces that touch a vertex a cut or tear made: a new crack
+    // keeps a ring of faces away from the old ones, so no crumb is left
+    // between them
+    uint32_t* nr = near.data();
+    near.set_zero();
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        if (faces[3 * f] < fresh_limit && faces[3 * f + 1] < fresh_limit && faces[3 * f + 2] < fresh_limit) return;
+        for (uint32_t j = 0; j < 3; ++j) nr[faces[3 * f + j]] = 1u;  // the same value from every writer
+    });
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         vec3 line;
         const float s1 = face_tear_line(f, faces, x, X, dinv, line);
-        const bool fresh = faces[3 * f] < fresh_limit && faces[3 * f + 1] < fresh_limit && faces[3 * f + 2] < fresh_limit;
+        const bool fresh = !nr[faces[3 * f]] && !nr[faces[3 * f + 1]] && !nr[faces[3 * f + 2]];
         // a stretch >= 0 orders like its float bits
         uint32_t bits;
         memcpy(&bits, &s1, sizeof bits);
-        k[f] = (fresh && s1 > threshold) ? bits : 0u;
+        k[f] = (fresh && s1 > threshold && held.face(faces, f)) ? bits : 0u;
     });
     const uint32_t top = ex.reduce_max(k, F);
     if (top == 0) return false;

@@ -1,9 +1,38 @@
 // test_tear.cpp - a strip pulled apart tears through its faces, across the
 // pull: the tear starts where the stretch passes the threshold and runs
 // perpendicular to the principal stretch until the strip is in two.
+#include <algorithm>
+
+#include "core/error.h"
 #include "remesh_support.h"
+#include "scene_obj.h"
 
 using namespace tct;
+
+namespace {
+
+// Rest areas of the pieces, largest first.
+std::vector<double> torn_piece_areas(tc::Cloth& c) {
+    const tc::ClothSnapshot s = c.snapshot();
+    std::vector<uint32_t> ids(s.x.size());
+    std::vector<double> a(c.pieces(ids.data()), 0.0);
+    for (size_t f = 0; f < s.faces.size() / 3; ++f)
+        a[ids[s.faces[3 * f]]] += tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]);
+    std::sort(a.rbegin(), a.rend());
+    return a;
+}
+
+// True if the piece of vertex v holds a pinned vertex.
+bool held_by_a_pin(tc::Cloth& c, uint32_t v) {
+    const tc::ClothSnapshot s = c.snapshot();
+    std::vector<uint32_t> ids(s.x.size());
+    c.pieces(ids.data());
+    for (size_t i = 0; i < s.x.size(); ++i)
+        if (s.pinned[i] && ids[i] == ids[v]) return true;
+    return false;
+}
+
+}  // namespace
 
 TEST(Tear, StripPulledApartTearsAcrossThePull) {
     auto be = backend_under_test();
@@ -68,4 +97,75 @@ TEST(Tear, BelowTheThresholdNothingTears) {
     for (int i = 0; i < 60; ++i) c->step(1.0f / 60.0f);
     EXPECT_EQ(c->tears(), 0u);
     EXPECT_EQ(c->face_count(), f0);
+}
+
+TEST(Tear, APointPullTearsAFlapAlongOneCrackWithoutCrumbs) {
+    // The paper's Fig. 18: a cloth hanging from its top edge, a vertex at the
+    // bottom pulled down with 30 N, as a game's grab would until the piece
+    // it holds comes off (then it lets go: a free piece under a constant
+    // force only flies away faster).
+    auto be = backend_under_test();
+    tc::HostMesh m;
+    if (!load_scene(scene_path("cloth_2822.obj"), m)) GTEST_SKIP();
+    tc::SolverParams sp;
+    sp.tear_strain = 1.5f;
+    auto c = be->create_cloth(m, sp, tc::CutParams{});
+    const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
+    uint32_t grab = 0;
+    for (uint32_t i = 0; i < m.positions.size(); ++i) {
+        if (m.positions[i].y > 1.0f - 1e-4f) c->pin(i, m.positions[i]);
+        const vec3 p = m.positions[i], g = m.positions[grab];
+        if (std::fabs(p.x - 0.5f) + 10 * p.y < std::fabs(g.x - 0.5f) + 10 * g.y) grab = i;
+    }
+    int diverged = 0;
+    for (int f = 0; f < 120; ++f) {
+        c->pull(grab, held_by_a_pin(*c, grab) ? vec3{0, -30, 0} : vec3{0, 0, 0});
+        try {
+            c->step(1.0f / 60.0f);
+        } catch (const tc::Error&) {
+            ++diverged;
+        }
+    }
+    EXPECT_EQ(diverged, 0);
+    const tc::ClothSnapshot s = c->snapshot();
+    expect_valid_mesh(s, area0, "point pull");
+    const std::vector<double> a = torn_piece_areas(*c);
+    std::printf("%u tears, %zu pieces:", c->tears(), a.size());
+    for (double x : a) std::printf(" %.4f", x);
+    std::printf("\n");
+    EXPECT_GT(c->tears(), 0u);
+    ASSERT_GE(a.size(), 2u) << "the pull tore nothing off";
+    EXPECT_LE(a.size(), 3u);
+    for (double x : a) EXPECT_GT(x, 10 * face) << "a crumb";
+    for (size_t f = 0; f < s.faces.size() / 3; ++f)
+        ASSERT_GT(tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]), 0.0);
+}
+
+TEST(Tear, TwoHandsPullingAClothApartTearItInTwo) {
+    auto be = backend_under_test();
+    const tc::HostMesh m = grid_mesh(24, 24, 0.2f, 5);
+    tc::SolverParams sp;
+    sp.tear_strain = 1.3f;
+    sp.gravity = vec3{0, 0, 0};
+    auto c = be->create_cloth(m, sp, tc::CutParams{});
+    const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
+    const uint32_t left = 12 * 25, right = 12 * 25 + 24;  // the middles of the left and right borders
+    int diverged = 0;
+    for (int f = 0; f < 200; ++f) {
+        const float d = 0.004f * f;
+        c->pin(left, m.positions[left] - vec3{d, 0, 0});
+        c->pin(right, m.positions[right] + vec3{d, 0, 0});
+        try {
+            c->step(1.0f / 60.0f);
+        } catch (const tc::Error&) {
+            ++diverged;
+        }
+    }
+    EXPECT_EQ(diverged, 0);
+    expect_valid_mesh(c->snapshot(), area0, "two hands");
+    const std::vector<double> a = torn_piece_areas(*c);
+    ASSERT_EQ(a.size(), 2u);
+    EXPECT_GT(a[1], 10 * face);
+    // the crack runs at the speed the desc allows: one mean edge a step at most
+    EXPECT_LE(c->tears(), 200u);
 }
