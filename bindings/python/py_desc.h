@@ -42,7 +42,7 @@ inline const Field kClothFields[] = {
     TC_FIELD(F32, cut_face_margin),  TC_FIELD(F32, tear_strain),       TC_FIELD(U32, tear_per_step),
     TC_FIELD(F32, heat_diffusivity), TC_FIELD(F32, heat_cooling),      TC_FIELD(F32, ambient_temperature),
     TC_FIELD(F32, shrink_temperature), TC_FIELD(F32, melt_temperature), TC_FIELD(F32, shrink_max),
-    TC_FIELD(U32, heat_iterations),  TC_FIELD(F32, tether_scale),
+    TC_FIELD(U32, heat_iterations),  TC_FIELD(F32, tether_scale),      TC_FIELD(F32, tear_speed),
 };
 #undef TC_FIELD
 

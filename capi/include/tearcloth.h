@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 1
+#define TC_VERSION_MINOR 2
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -126,7 +126,9 @@ typedef struct tc_cloth_desc {
                                  face; [0, 0.3]; default 0.1 */
     float tear_strain;        /* a face whose largest principal stretch (current / rest
                                  length) passes this tears through, perpendicular to the
-                                 stretch, during tc_cloth_step; 0 = never tears (default);
+                                 stretch, during tc_cloth_step, and the crack runs on from
+                                 its tips while the stretch ahead of them passes it; pieces
+                                 cut off every pin tear no more; 0 = never tears (default);
                                  else > 1 */
     uint32_t tear_per_step;   /* at most this many tears a step, [1, 64]; default 1 */
     /* --- since 1.1: heat (on once tc_cloth_set_heat_sources or
@@ -150,6 +152,10 @@ typedef struct tc_cloth_desc {
                                   so that a hanging cloth of any resolution does not sag like
                                   rubber; pieces cut off from every pin have none;
                                   0 = no tethers, else >= 1; default 1.1 */
+    /* --- since 1.2: tearing as cracks */
+    float tear_speed;          /* how fast a crack runs (m/s): a loaded crack tip moves on by
+                                  one mean edge length a step while tear_speed * dt, summed
+                                  over steps, allows; > 0; default 3 */
 } tc_cloth_desc;
 
 /* The size of tc_cloth_desc in version 1.0, the smallest struct_size accepted. */

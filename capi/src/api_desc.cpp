@@ -48,6 +48,7 @@ TC_API void tc_cloth_desc_init(tc_cloth_desc* out, uint32_t struct_size) {
     d->shrink_max = sp.shrink_max;
     d->heat_iterations = sp.heat_iterations;
     d->tether_scale = sp.tether_scale;
+    d->tear_speed = sp.tear_speed;
     const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
     full.struct_size = n;
     std::memcpy(out, &full, n);
@@ -89,7 +90,7 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
                         d.friction,         d.collision_margin,  d.max_speed,      d.cut_snap,
                         d.cut_face_margin,  d.tear_strain,       d.heat_diffusivity, d.heat_cooling,
                         d.ambient_temperature, d.shrink_temperature, d.melt_temperature, d.shrink_max,
-                        d.tether_scale};
+                        d.tether_scale,     d.tear_speed};
     for (float f : fs)
         if (!std::isfinite(f)) return error(TC_ERROR_NON_FINITE, "tc_cloth_desc holds a NaN or infinite number");
     if (!(d.density > 0)) return bad("density", "must be > 0");
@@ -117,6 +118,7 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     if (!(d.shrink_max >= 0 && d.shrink_max <= 0.9f)) return bad("shrink_max", "must lie in [0, 0.9]");
     if (d.heat_iterations < 1 || d.heat_iterations > 64) return bad("heat_iterations", "must lie in [1, 64]");
     if (!(d.tether_scale == 0 || d.tether_scale >= 1)) return bad("tether_scale", "must be 0 (no tethers) or >= 1");
+    if (!(d.tear_speed > 0)) return bad("tear_speed", "must be > 0");
     sp.density = d.density;
     sp.stretch_stiffness = d.stretch_stiffness;
     sp.bend_stiffness = d.bend_stiffness;
@@ -144,6 +146,7 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     sp.shrink_max = d.shrink_max;
     sp.heat_iterations = d.heat_iterations;
     sp.tether_scale = d.tether_scale;
+    sp.tear_speed = d.tear_speed;
     cp.snap = d.cut_snap;
     cp.face_margin = d.cut_face_margin;
     return TC_OK;

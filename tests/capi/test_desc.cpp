@@ -58,6 +58,7 @@ std::vector<BadDesc> bad_descs() {
         {"tear_per_step 0", "tear_per_step", [](tc_cloth_desc& d) { d.tear_per_step = 0; }, TC_ERROR_INVALID_ARGUMENT},
         {"tear_per_step 65", "tear_per_step", [](tc_cloth_desc& d) { d.tear_per_step = 65; },
          TC_ERROR_INVALID_ARGUMENT},
+        {"tear_speed 0", "tear_speed", [](tc_cloth_desc& d) { d.tear_speed = 0.0f; }, TC_ERROR_INVALID_ARGUMENT},
         {"struct_size 0", nullptr, [](tc_cloth_desc& d) { d.struct_size = 0; }, TC_ERROR_STRUCT_SIZE},
         {"struct_size below version 1.0's", nullptr,
          [](tc_cloth_desc& d) { d.struct_size = TC_CLOTH_DESC_SIZE_1_0 - 4; }, TC_ERROR_STRUCT_SIZE},

@@ -37,7 +37,8 @@ def test_cloth_desc_defaults_are_the_documented_ones():
                     relaxation=1.0, ground_enabled=0, ground_height=0.0, friction=0.3, collision_margin=0.005,
                     max_speed=1000, cut_snap=0.1, cut_face_margin=0.1, tear_strain=0.0, tear_per_step=1,
                     heat_diffusivity=0.002, heat_cooling=0.05, ambient_temperature=20.0, shrink_temperature=120.0,
-                    melt_temperature=250.0, shrink_max=0.3, heat_iterations=8, tether_scale=1.1)
+                    melt_temperature=250.0, shrink_max=0.3, heat_iterations=8, tether_scale=1.1,
+                    tear_speed=3.0)
     for k, v in expected.items():
         assert d[k] == pytest.approx(v, rel=1e-6), k
     assert d["gravity"] == pytest.approx((0.0, -9.81, 0.0))

@@ -72,3 +72,54 @@ TEST(CutParity, Scene16OnTheLargestMeshWhileSimulating) {
         expect_same(a->snapshot(), b->snapshot(), "scene 16 cut " + std::to_string(k));
     }
 }
+
+TEST(CutParity, AStrokeInPiecesAndATearGiveTheSameMeshOnCpuAndGpu) {
+    // a drag of 60 strokes (crack tips, held strokes) in rest space, then a
+    // torn hanging cloth (tips loaded, new cracks): the same faces in the
+    // same order after every stroke and every step
+    if (!tc::cuda_backend_available()) GTEST_SKIP() << "no CUDA device";
+    tc::HostMesh m;
+    if (!load_scene(scene_path("cloth_2822.obj"), m)) GTEST_SKIP() << "scene not found";
+    auto cpu = tc::make_cpu_backend(0);
+    auto gpu = tc::make_cuda_backend(0);
+    {
+        auto a = cpu->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
+        auto b = gpu->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
+        for (int i = 0; i < 60; ++i) {
+            const float x0 = -0.1f + 1.2f * i / 60, x1 = -0.1f + 1.2f * (i + 1) / 60;
+            const vec3 seg[2] = {{x0, 0.5f + 0.1f * std::sin(5 * x0), 0}, {x1, 0.5f + 0.1f * std::sin(5 * x1), 0}};
+            const tc::Knife knife = tc::knife_from_blade(seg, 2, vec3{0, 0, 0.1f});
+            ASSERT_EQ(a->cut(knife, true), b->cut(knife, true)) << "stroke " << i;
+            expect_same(a->snapshot(), b->snapshot(), "stroke " + std::to_string(i));
+            if (HasFailure()) return;
+        }
+        EXPECT_EQ(a->pieces(nullptr), 2u);
+        EXPECT_EQ(b->pieces(nullptr), 2u);
+    }
+    tc::SolverParams sp;
+    sp.tear_strain = 1.5f;
+    auto a = cpu->create_cloth(m, sp, tc::CutParams{});
+    auto b = gpu->create_cloth(m, sp, tc::CutParams{});
+    uint32_t grab = 0;
+    for (uint32_t i = 0; i < m.positions.size(); ++i) {
+        if (m.positions[i].y > 1.0f - 1e-4f) {
+            a->pin(i, m.positions[i]);
+            b->pin(i, m.positions[i]);
+        }
+        if (std::fabs(m.positions[i].x - 0.5f) + 10 * m.positions[i].y <
+            std::fabs(m.positions[grab].x - 0.5f) + 10 * m.positions[grab].y)
+            grab = i;
+    }
+    a->pull(grab, vec3{0, -30, 0});
+    b->pull(grab, vec3{0, -30, 0});
+    for (int f = 0; f < 12; ++f) {
+        a->step(1.0f / 60.0f);
+        b->step(1.0f / 60.0f);
+        ASSERT_EQ(a->tears(), b->tears()) << "step " << f;
+        const tc::ClothSnapshot sa = a->snapshot(), sb = b->snapshot();
+        ASSERT_EQ(sa.faces.size(), sb.faces.size()) << "step " << f;
+        EXPECT_TRUE(sa.faces == sb.faces) << "step " << f << ": faces differ";
+        if (HasFailure()) return;
+    }
+    EXPECT_GT(a->tears(), 0u);
+}
