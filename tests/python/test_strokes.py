@@ -1,0 +1,72 @@
+"""Cuts and tears as a player makes them: a knife dragged across a hanging
+cloth one screen-space stroke a frame under a moving camera, and a hanging
+cloth torn by a point pull. Checked against what the pieces do and weigh."""
+import numpy as np
+import pytest
+
+import tcutil
+
+
+def _hanging(ctx, scenes_dir, name, **desc):
+    path = scenes_dir / name
+    if not path.exists():
+        pytest.skip(f"scene {name} not found")
+    pos, uv, faces = tcutil.read_obj(path)
+    cloth = ctx.create_mesh(pos, faces, uv, **desc)
+    top = np.flatnonzero(pos[:, 1] > 1.0 - 1e-4)
+    for v in top:
+        cloth.pin(int(v), pos[v])
+    return cloth, pos, faces
+
+
+def _camera(pan_x):
+    """An orthographic camera looking down -z at the unit square, panned by
+    pan_x (world units): world x in [pan_x, pan_x + 1] -> ndc [-1, 1]."""
+    return np.array([[2.0, 0.0, 0.0, -1.0 - 2.0 * pan_x],
+                     [0.0, 2.0, 0.0, -1.0],
+                     [0.0, 0.0, -1.0, 0.0],
+                     [0.0, 0.0, 0.0, 1.0]])
+
+
+def test_a_drag_across_a_hanging_cloth_one_stroke_a_frame_cuts_off_its_lower_part(ctx, scenes_dir):
+    cloth, pos, faces = _hanging(ctx, scenes_dir, "cloth_2822.obj")
+    for _ in range(10):
+        cloth.step(1.0 / 60.0)
+    strokes = 40
+    ndc_x = np.linspace(-1.25, 1.25, strokes + 1)
+    y = 0.0  # ndc y 0 is world y 0.5
+    for i in range(strokes):
+        # the camera pans a little every frame; the mouse's last point is
+        # the next stroke's first, in screen space
+        cam = _camera(0.002 * i)
+        cloth.cut_screen(cam, [[ndc_x[i], y], [ndc_x[i + 1], y]])
+        cloth.step(1.0 / 60.0)
+    assert cloth.piece_count() == 2
+    areas = np.sort(tcutil.piece_areas(cloth))
+    assert areas[0] == pytest.approx(0.5, abs=0.05)
+    # the lower piece falls: 2/3 s later it is well below the cloth's bottom
+    for _ in range(40):
+        cloth.step(1.0 / 60.0)
+    ids = cloth.piece_ids()
+    x = cloth.positions
+    top_piece = ids[int(np.flatnonzero(pos[:, 1] > 1.0 - 1e-4)[0])]
+    assert np.mean(x[ids != top_piece, 1]) < -1.0
+    assert np.min(x[ids == top_piece, 1]) > 0.3  # the upper part still hangs from its pins
+
+
+def test_a_point_pull_tears_a_hanging_cloth_into_a_few_pieces(ctx, scenes_dir):
+    cloth, pos, faces = _hanging(ctx, scenes_dir, "cloth_2822.obj", tear_strain=1.5)
+    grab = int(np.argmin(np.abs(pos[:, 0] - 0.5) + 10 * pos[:, 1]))  # the bottom middle
+    top = int(np.flatnonzero(pos[:, 1] > 1.0 - 1e-4)[0])
+    for _ in range(120):
+        ids = cloth.piece_ids()
+        held = ids[grab] == ids[top]  # a grab lets go once its piece is torn off
+        cloth.pull(grab, (0.0, -30.0, 0.0) if held else (0.0, 0.0, 0.0))
+        cloth.step(1.0 / 60.0)
+    areas = tcutil.piece_areas(cloth)
+    face = 1.0 / len(faces)
+    assert 2 <= cloth.piece_count() <= 3
+    assert areas.min() > 10 * face  # no crumbs
+    assert areas.sum() == pytest.approx(1.0, rel=1e-4)
+    assert np.all(np.isfinite(cloth.positions))
+    assert tcutil.triangle_areas(cloth.rest_positions, cloth.indices.astype(np.int64)).min() > 0
