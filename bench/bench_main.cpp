@@ -172,6 +172,7 @@ struct Bench {
         const int F = opt.frames;
         std::vector<tc::vec3> pos;
         std::vector<double> tethers;
+        tc::vec3 last{0.05f, 0.0f, 0.0f};  // the drag's last point: the next stroke starts there
         for (int f = 0; f < F; ++f) {
             const double s = timed_step(*c, launches, &tethers) + c->last_tether_seconds();
             // the drag follows the cloth: at the height of its middle, as the
@@ -182,8 +183,10 @@ struct Bench {
             for (size_t i = 0; i < pos.size(); ++i) ys[i] = pos[i].y;
             std::nth_element(ys.begin(), ys.begin() + ys.size() / 2, ys.end());
             const float y = ys[ys.size() / 2];
-            const float x0 = 0.05f + 0.9f * f / F, x1 = 0.05f + 0.9f * (f + 1) / F;
-            const tc::vec3 p[2] = {{x0, y, 0.0f}, {x1, y, 0.0f}};
+            const float x1 = 0.05f + 0.9f * (f + 1) / F;
+            if (f == 0) last.y = y;
+            const tc::vec3 p[2] = {last, {x1, y, 0.0f}};
+            last = p[1];
             const double k = timed_cut(*c, tc::knife_from_blade(p, 2, tc::vec3{0, 0, 1.0f}), false, cs);
             steps.push_back(s);
             cuts.push_back(k);
@@ -192,6 +195,9 @@ struct Bench {
         const uint32_t faces = uint32_t(m.faces.size() / 3);
         const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames);
         print_row("17 drag cut", faces, st, &ct, &fr, 0, tcb::summarize(launches).median);
+        // a drag from 0.05 to 0.95 stays inside: one piece, however many strokes
+        std::printf("%-6s %-22s %9s (the drag left %u piece(s), %u faces)\n", name.c_str(), "", "", c->pieces(nullptr),
+                    c->face_count());
         std::printf("%-6s %-22s %9s (step includes the tethers' rebuild after each cut: %.3f ms)\n", name.c_str(), "",
                     "", tcb::summarize(tethers).median * 1e3);
         out.push_back(json{{"backend", name},
