@@ -41,9 +41,7 @@ public:
         held_live_ = false;
     }
 
-    // The slot of a live tip given at point p in this space, or -1. Points
-    // match within 1e-6 of their size: a host that passes the last point of
-    // one stroke as the first of the next gets the same floats back.
+    // The slot of a live tip given at point p in this space (same_point), or -1.
     int match(vec3 p, TipSpace space) const {
         int found = -1;
         uint64_t newest = 0;
@@ -119,12 +117,6 @@ public:
         held_live_ = false;
     }
     void drop_held() { held_live_ = false; }
-
-    // Points equal within 1e-6 of their size.
-    static bool same_point(vec3 p, vec3 q) {
-        const float tol = 1e-6f * fmaxf(1.0f, fmaxf(fabsf(p.x), fmaxf(fabsf(p.y), fabsf(p.z))));
-        return fabsf(p.x - q.x) <= tol && fabsf(p.y - q.y) <= tol && fabsf(p.z - q.z) <= tol;
-    }
 
 private:
     struct Record {

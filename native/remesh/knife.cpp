@@ -18,16 +18,12 @@ Knife knife_from_blade(const vec3* points, uint32_t count, vec3 blade) {
 }
 
 Knife without_repeats(const Knife& k) {
-    auto same = [](vec3 p, vec3 q) {
-        const float tol = 1e-6f * fmaxf(1.0f, fmaxf(fabsf(p.x), fmaxf(fabsf(p.y), fabsf(p.z))));
-        return fabsf(p.x - q.x) <= tol && fabsf(p.y - q.y) <= tol && fabsf(p.z - q.z) <= tol;
-    };
     Knife out = k;
     out.a.clear();
     out.b.clear();
     std::vector<vec3> given;
     for (uint32_t j = 0; j < k.size(); ++j) {
-        if (!out.a.empty() && same(out.a.back(), k.a[j]) && same(out.b.back(), k.b[j])) {
+        if (!out.a.empty() && same_point(out.a.back(), k.a[j]) && same_point(out.b.back(), k.b[j])) {
             // a repeat: dropped, but the knife's last pair replaces the one
             // it repeats (unless that is the first: then it is a point)
             if (j + 1 < k.size() || out.a.size() == 1) continue;

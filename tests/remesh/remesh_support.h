@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <map>
@@ -98,6 +99,17 @@ inline void expect_valid_mesh(const tc::ClothSnapshot& s, double expected_rest_a
     }
     const double area = total_area(s.rest, s.faces);
     EXPECT_NEAR(area, expected_rest_area, 1e-5 * expected_rest_area + 1e-9) << where << ": rest area not conserved";
+}
+
+// Rest areas of the pieces, largest first.
+inline std::vector<double> piece_rest_areas(tc::Cloth& c) {
+    const tc::ClothSnapshot s = c.snapshot();
+    std::vector<uint32_t> ids(s.x.size());
+    std::vector<double> a(c.pieces(ids.data()), 0.0);
+    for (size_t f = 0; f < s.faces.size() / 3; ++f)
+        a[ids[s.faces[3 * f]]] += tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]);
+    std::sort(a.rbegin(), a.rend());
+    return a;
 }
 
 }  // namespace tct

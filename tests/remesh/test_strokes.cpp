@@ -13,17 +13,6 @@ using namespace tct;
 
 namespace {
 
-// Rest areas of the pieces, largest first.
-std::vector<double> piece_areas(tc::Cloth& c) {
-    const tc::ClothSnapshot s = c.snapshot();
-    std::vector<uint32_t> ids(s.x.size());
-    std::vector<double> a(c.pieces(ids.data()), 0.0);
-    for (size_t f = 0; f < s.faces.size() / 3; ++f)
-        a[ids[s.faces[3 * f]]] += tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]);
-    std::sort(a.rbegin(), a.rend());
-    return a;
-}
-
 // The path split into n strokes at evenly spread arc lengths, or at random
 // ones: each stroke is the part of the path between two split points (its
 // corners included) and starts exactly where the last one ended.
@@ -93,7 +82,7 @@ TEST(Strokes, AStraightPathInNStrokesGivesTheSamePiecesAsOneCut) {
             const std::string where = "mesh " + std::to_string(mesh) + ", " + std::to_string(n) + " strokes";
             cut_in_strokes(*c, split_path(path, n), area0, where);
             if (HasFatalFailure()) return;
-            const std::vector<double> a = piece_areas(*c);
+            const std::vector<double> a = piece_rest_areas(*c);
             ASSERT_EQ(a.size(), 2u) << where;
             // exact: 0.45 above the path, 0.55 below; the boundary may sit off
             // the path by the snap bound (a tenth of an edge)
@@ -125,14 +114,14 @@ TEST(Strokes, ACurvedPathSplitAtRandomGivesTheSamePiecesAsOneCut) {
         }
         auto whole = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
         whole->cut(tc::knife_from_blade(path.data(), uint32_t(path.size()), vec3{0, 0, 0.1f}), true);
-        const std::vector<double> ref = piece_areas(*whole);
+        const std::vector<double> ref = piece_rest_areas(*whole);
         ASSERT_EQ(ref.size(), 2u);
         for (uint32_t n : {5u, 64u, 400u}) {
             auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
             const std::string where = "mesh " + std::to_string(mesh) + ", " + std::to_string(n) + " random strokes";
             cut_in_strokes(*c, split_path(path, n, &rng), area0, where);
             if (HasFatalFailure()) return;
-            const std::vector<double> a = piece_areas(*c);
+            const std::vector<double> a = piece_rest_areas(*c);
             ASSERT_EQ(a.size(), ref.size()) << where;
             for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], ref[i], 0.01) << where;
         }
@@ -148,15 +137,15 @@ TEST(Strokes, ACrackEndingInsideGoesOnFromEitherTip) {
         auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
         const vec3 crack[2] = {{0.2f, 0.55f, 0}, {0.7f, 0.55f, 0}};
         ASSERT_GT(c->cut(tc::knife_from_blade(crack, 2, vec3{0, 0, 0.1f}), true), 0u);
-        EXPECT_EQ(piece_areas(*c).size(), 1u) << "mesh " << mesh << ": a crack inside separates nothing";
+        EXPECT_EQ(piece_rest_areas(*c).size(), 1u) << "mesh " << mesh << ": a crack inside separates nothing";
         const vec3 right[2] = {{0.7f, 0.55f, 0}, {1.1f, 0.55f, 0}};
         ASSERT_GT(c->cut(tc::knife_from_blade(right, 2, vec3{0, 0, 0.1f}), true), 0u);
-        EXPECT_EQ(piece_areas(*c).size(), 1u) << "mesh " << mesh;
+        EXPECT_EQ(piece_rest_areas(*c).size(), 1u) << "mesh " << mesh;
         // the left part drawn backwards: its last point is the first crack's start
         const vec3 left[2] = {{-0.1f, 0.55f, 0}, {0.2f, 0.55f, 0}};
         ASSERT_GT(c->cut(tc::knife_from_blade(left, 2, vec3{0, 0, 0.1f}), true), 0u);
         expect_valid_mesh(c->snapshot(), area0, "continued crack");
-        const std::vector<double> a = piece_areas(*c);
+        const std::vector<double> a = piece_rest_areas(*c);
         ASSERT_EQ(a.size(), 2u) << "mesh " << mesh;
         EXPECT_NEAR(a[0], 0.55, 0.01);
         EXPECT_NEAR(a[1], 0.45, 0.01);
@@ -179,7 +168,7 @@ TEST(Strokes, ALoopDrawnInManyStrokesCutsOutItsDisc) {
             const std::string where = "mesh " + std::to_string(mesh) + ", loop of " + std::to_string(n);
             cut_in_strokes(*c, split_path(loop, n), area0, where);
             if (HasFatalFailure()) return;
-            const std::vector<double> a = piece_areas(*c);
+            const std::vector<double> a = piece_rest_areas(*c);
             ASSERT_EQ(a.size(), 2u) << where;
             // the inscribed polygon's area
             const double disc = 0.5 * n * 0.25 * 0.25 * std::sin(2 * 3.14159265358979 / n);
@@ -208,7 +197,7 @@ TEST(Strokes, AWorldSpaceDragAcrossAHangingClothSeparatesIt) {
             c->step(1.0f / 60.0f);
         }
         for (int f = 0; f < 40; ++f) c->step(1.0f / 60.0f);
-        const std::vector<double> a = piece_areas(*c);
+        const std::vector<double> a = piece_rest_areas(*c);
         ASSERT_EQ(a.size(), 2u) << n << " strokes";
         // the piece cut free has fallen: 2/3 s of free fall is 2.2 m
         const tc::ClothSnapshot s = c->snapshot();

@@ -11,17 +11,6 @@ using namespace tct;
 
 namespace {
 
-// Rest areas of the pieces, largest first.
-std::vector<double> torn_piece_areas(tc::Cloth& c) {
-    const tc::ClothSnapshot s = c.snapshot();
-    std::vector<uint32_t> ids(s.x.size());
-    std::vector<double> a(c.pieces(ids.data()), 0.0);
-    for (size_t f = 0; f < s.faces.size() / 3; ++f)
-        a[ids[s.faces[3 * f]]] += tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]);
-    std::sort(a.rbegin(), a.rend());
-    return a;
-}
-
 // True if the piece of vertex v holds a pinned vertex.
 bool held_by_a_pin(tc::Cloth& c, uint32_t v) {
     const tc::ClothSnapshot s = c.snapshot();
@@ -129,7 +118,7 @@ TEST(Tear, APointPullTearsAFlapAlongOneCrackWithoutCrumbs) {
     EXPECT_EQ(diverged, 0);
     const tc::ClothSnapshot s = c->snapshot();
     expect_valid_mesh(s, area0, "point pull");
-    const std::vector<double> a = torn_piece_areas(*c);
+    const std::vector<double> a = piece_rest_areas(*c);
     std::printf("%u tears, %zu pieces:", c->tears(), a.size());
     for (double x : a) std::printf(" %.4f", x);
     std::printf("\n");
@@ -163,7 +152,7 @@ TEST(Tear, TwoHandsPullingAClothApartTearItInTwo) {
     }
     EXPECT_EQ(diverged, 0);
     expect_valid_mesh(c->snapshot(), area0, "two hands");
-    const std::vector<double> a = torn_piece_areas(*c);
+    const std::vector<double> a = piece_rest_areas(*c);
     ASSERT_EQ(a.size(), 2u);
     EXPECT_GT(a[1], 10 * face);
     // the crack runs at the speed the desc allows: one mean edge a step at most
