@@ -1,5 +1,5 @@
 // cut_mesh.h - a cut from start to commit, the stages in order:
-//   edge_crossings -> face_cutinfo -> edge_cut_bits -> refine_mesh (counts,
+//   edge_crossings -> snap_nodes -> face_cutinfo -> edge_cut_bits -> refine_mesh (counts,
 //   scans, new nodes, new faces) -> build_topology of the refined mesh ->
 //   node_wedges (node mapping) -> final attributes -> topology and
 //   constraint rebuild.
@@ -18,6 +18,7 @@
 #include "remesh/knife.h"
 #include "remesh/node_wedges.h"
 #include "remesh/refine_mesh.h"
+#include "remesh/snap_nodes.h"
 #include "solver/build_constraints.h"
 #include "topology/build_topology.h"
 
@@ -74,7 +75,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const vec3* kb = ka + knife.a.size();
     const vec3* ksp = kb + knife.b.size();
     const vec3* ksq = ksp + hp.size();
-    const vec3* pos = rest_space ? st.rest.data() : st.x.data();
+    const vec3* pos = rest_space ? st.rest.data() : st.x.data();  // then the snapped nodes' (below)
     // Below a hair's breadth a crossing must snap, or it would make a
     // zero-length edge; the face margin likewise keeps face CutPoints inside.
     const float snap = fmaxf(cp.snap, 1e-3f);
@@ -84,9 +85,19 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
     edge_crossings(ex, E, st.topo.edges.data(), pos,
                    KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
+    // nodes near a crossing slide onto the knife rather than bend it; then
+    // the crossings again, on the snapped nodes
+    VertexAttributes snapped;
+    Array<uint32_t> moved;
+    const SegmentsView segs = knife_segments_view(knife, inner, ksp, ksq);
+    snap_nodes(ex, st, est.data(), et.data(), segs, pos, snapped, moved);
+    pos = rest_space ? snapped.rest.data() : snapped.x.data();
+    edge_crossings(ex, E, st.topo.edges.data(), pos,
+                   KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
+    keep_off_boundaries(ex, st, moved.data(), est.data(), et.data());
     ex.stamp(1);
     face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), est.data(), et.data(), pos,
-                 knife_segments_view(knife, inner, ksp, ksq), margin, code.data(), fbary.data());
+                 segs, margin, code.data(), fbary.data());
     edge_cut_bits(ex, E, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(),
                   code.data(), ebits.data());
     Array<uint32_t> cutflag(mem, F);
@@ -109,7 +120,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     }
 
     const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out);
+    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped);
     ex.stamp(3);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
     ex.stamp(4);

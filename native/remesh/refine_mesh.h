@@ -34,11 +34,15 @@ struct RefineTotals {
     uint32_t ecp, fcp, sub;
 };
 
-// tips_out (optional, 2 entries in the backend's memory): the refined vertex
-// of the face CutPoint where the knife starts and where it ends (the lowest
-// where several faces hold one, kNone where none does).
+// attrs (optional): the vertex attributes to refine, in place of st's (a
+// cut's snapped nodes, see snap_nodes.h). tips_out (optional, 2 entries in
+// the backend's memory): the refined vertex of the face CutPoint where the
+// knife starts and where it ends (the lowest where several faces hold one,
+// kNone where none does).
 template <class Ex>
-RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_t* tips_out = nullptr) {
+RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_t* tips_out = nullptr,
+                        const VertexAttributes* attrs = nullptr) {
+    const VertexAttributes& va = attrs ? *attrs : st;
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
     Array<uint32_t> ecp(mem, E + 1), fcp(mem, F + 1), nsub(mem, F + 1);
@@ -77,7 +81,7 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
     r.allocate(mem, R);
     r.faces = Array<uint32_t>(mem, 3 * size_t(n_sub));
     r.side_cut = Array<uint32_t>(mem, n_sub);
-    r.copy_prefix_from(st, V);
+    r.copy_prefix_from(va, V);
 
     vec3* rx = r.x.data();
     vec3* rv = r.v.data();
@@ -88,12 +92,12 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
     vec3* rf = r.force.data();
     float* rT = r.temperature.data();
     float* rs = r.shrink.data();
-    const float* T = st.temperature.data();
-    const float* S = st.shrink.data();
-    const vec3* x = st.x.data();
-    const vec3* v = st.v.data();
-    const vec3* X = st.rest.data();
-    const vec2* uv = st.uv.data();
+    const float* T = va.temperature.data();
+    const float* S = va.shrink.data();
+    const vec3* x = va.x.data();
+    const vec3* v = va.v.data();
+    const vec3* X = va.rest.data();
+    const vec2* uv = va.uv.data();
     const uint32_t* edges = st.topo.edges.data();
     const uint32_t* faces = st.faces.data();
     const uint32_t* fe = st.topo.face_edges.data();

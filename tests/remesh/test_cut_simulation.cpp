@@ -52,13 +52,19 @@ TEST(CutSimulation, WorldCutOfADeformedCurtainKeepsMassPinsAndShape) {
     const tc::ClothSnapshot after = c->snapshot();
     expect_valid_mesh(after, total_area(before.rest, before.faces), "world cut");
 
-    // old vertices keep their index and state; new ones lie on the old surface
+    // old vertices keep their index and state, or (a node snapped onto the
+    // knife, snap_nodes.h) now lie on the knife plane; every vertex lies on
+    // the old surface
+    int moved = 0;
     for (uint32_t i = 0; i < V0; ++i) {
-        ASSERT_EQ(after.x[i].x, before.x[i].x);
-        ASSERT_EQ(after.v[i].y, before.v[i].y);
+        if (after.x[i].x == before.x[i].x && after.v[i].y == before.v[i].y) continue;
+        ++moved;
+        EXPECT_NEAR(after.x[i].x, 0.45f, 1e-5f) << "vertex " << i << " moved off the knife";
+        EXPECT_LT(tc::length(after.x[i] - before.x[i]), 0.1f * 0.08f) << "vertex " << i << " moved past the snap";
     }
+    std::printf("%d old vertices slid onto the knife\n", moved);
     double worst = 0;
-    for (size_t i = V0; i < after.x.size(); ++i) worst = std::max(worst, distance_to_surface(before, after.x[i]));
+    for (size_t i = 0; i < after.x.size(); ++i) worst = std::max(worst, distance_to_surface(before, after.x[i]));
     EXPECT_LT(worst, 1e-5) << "new vertices must not pop off the surface";
     // new vertices sit on the knife plane x = 0.45 (or are copies of snapped nodes)
     EXPECT_NEAR(total_mass(after), total_mass(before), 1e-6 * total_mass(before));

@@ -105,13 +105,6 @@ TEST(Strokes, ACurvedPathSplitAtRandomGivesTheSamePiecesAsOneCut) {
     int mesh = 0;
     for (const tc::HostMesh& m : test_meshes()) {
         const double area0 = total_area(m.positions, m.faces);
-        if (mesh == 2) {
-            // Known limit (docs/cutting.md): where an earlier stroke's path was
-            // bent through a node just behind its tip, going on from the tip
-            // can enclose a crumb; seen here with 400 random strokes.
-            ++mesh;
-            continue;
-        }
         auto whole = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
         whole->cut(tc::knife_from_blade(path.data(), uint32_t(path.size()), vec3{0, 0, 0.1f}), true);
         const std::vector<double> ref = piece_rest_areas(*whole);
@@ -214,5 +207,77 @@ TEST(Strokes, AWorldSpaceDragAcrossAHangingClothSeparatesIt) {
             }
         ASSERT_GT(free_vertices, 0) << n << " strokes";
         EXPECT_LT(y / free_vertices, -1.0) << n << " strokes: the lower piece still hangs";
+    }
+}
+
+namespace {
+
+// Area of the part of the unit square seen from c between the directions
+// at angles a0 < a1 (less than pi apart): the polygon c, the ray hits and
+// the square's corners in between.
+double wedge_area(vec2 c, double a0, double a1) {
+    auto hit = [&](double a) {
+        const double dx = std::cos(a), dy = std::sin(a);
+        double t = 1e30;
+        if (dx > 1e-12) t = std::min(t, (1 - c.x) / dx);
+        if (dx < -1e-12) t = std::min(t, -c.x / dx);
+        if (dy > 1e-12) t = std::min(t, (1 - c.y) / dy);
+        if (dy < -1e-12) t = std::min(t, -c.y / dy);
+        return std::make_pair(c.x + t * dx, c.y + t * dy);
+    };
+    std::vector<std::pair<double, double>> poly{{c.x, c.y}, hit(a0)};
+    const double corner[4][2] = {{1, 1}, {0, 1}, {0, 0}, {1, 0}};
+    for (auto& q : corner) {
+        double a = std::atan2(q[1] - c.y, q[0] - c.x);
+        while (a < a0) a += 2 * 3.14159265358979;
+        if (a < a1) poly.push_back({q[0], q[1]});
+    }
+    // corners in angle order
+    std::sort(poly.begin() + 2, poly.end(), [&](auto& p, auto& q) {
+        double ap = std::atan2(p.second - c.y, p.first - c.x), aq = std::atan2(q.second - c.y, q.first - c.x);
+        while (ap < a0) ap += 2 * 3.14159265358979;
+        while (aq < a0) aq += 2 * 3.14159265358979;
+        return ap < aq;
+    });
+    poly.push_back(hit(a1));
+    double s = 0;
+    for (size_t i = 0; i < poly.size(); ++i) {
+        const auto& p = poly[i];
+        const auto& q = poly[(i + 1) % poly.size()];
+        s += p.first * q.second - q.first * p.second;
+    }
+    return 0.5 * std::fabs(s);
+}
+
+}  // namespace
+
+TEST(Strokes, SixCutsThroughOnePointMakeTwelvePiecesOfTheirExactAreas) {
+    // scene 16's six directions, each cut across the whole cloth through the
+    // centre: exactly the 12 sectors, no crumbs where the cuts cross
+    auto be = backend_under_test();
+    const double pi = 3.14159265358979;
+    std::vector<double> exact;
+    for (int k = 0; k < 12; ++k) exact.push_back(wedge_area(vec2{0.5f, 0.5f}, pi * k / 6, pi * (k + 1) / 6));
+    std::sort(exact.rbegin(), exact.rend());
+    std::vector<tc::HostMesh> meshes = test_meshes();
+    tc::HostMesh big;
+    if (load_scene(scene_path("cloth_38298.obj"), big)) meshes.push_back(big);
+    int mesh = 0;
+    for (const tc::HostMesh& m : meshes) {
+        const double area0 = total_area(m.positions, m.faces);
+        auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
+        for (int k = 0; k < 6; ++k) {
+            const vec3 d{float(std::cos(pi * k / 6)), float(std::sin(pi * k / 6)), 0};
+            const vec3 p[2] = {vec3{0.5f, 0.5f, 0} - d * 0.9f, vec3{0.5f, 0.5f, 0} + d * 0.9f};
+            c->cut(tc::knife_from_blade(p, 2, vec3{0, 0, 0.1f}), true);
+            expect_valid_mesh(c->snapshot(), area0, "mesh " + std::to_string(mesh) + " cut " + std::to_string(k));
+        }
+        const std::vector<double> a = piece_rest_areas(*c);
+        std::printf("mesh %d: %zu pieces, smallest %.5f (exact %.5f)\n", mesh, a.size(), a.back(), exact.back());
+        ASSERT_EQ(a.size(), 12u) << "mesh " << mesh;
+        // exact where the cuts stayed on their knives; a node that could not slide
+        // (a corner of the border, a pin) bends the cut by at most snap * its edge
+        for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], exact[i], 0.002) << "mesh " << mesh;
+        ++mesh;
     }
 }
