@@ -20,6 +20,7 @@
 #include "solver/pd_step.h"
 #include "solver/vertex_normals.h"
 #include "tear/find_tear.h"
+#include "tear/smallest_new_piece.h"
 #include "topology/build_topology.h"
 #include "topology/connected_pieces.h"
 
@@ -83,6 +84,9 @@ inline float mean_edge_length(const HostMesh& m) {
             sum += length(m.positions[m.faces[f + (k + 1) % 3]] - m.positions[m.faces[f + k]]);
     return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size()));
 }
+
+// A tear never cuts off a piece of fewer faces than this.
+constexpr uint32_t kMinTornPieceFaces = 12;
 
 template <class T>
 void write_one(Array<T>& a, uint32_t i, const T& value) {
@@ -214,10 +218,16 @@ public:
             if (!loaded_tip(held, step, knife, from) &&
                 !find_new_tear(ex_, st_, sp_.tear_strain, fresh_limit_, held, step, knife))
                 break;
+            if (from < 0 && same_point(knife.given.front(), refused_start_)) break;  // refused before
             const uint32_t pair = tips_.free_pair();
             CutResult r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
             if (from >= 0) tips_.consume(from);  // run on, or stuck: either way this tip is done
             if (r.faces_cut == 0) continue;
+            // no crumbs: a tear that would leave a piece of a few faces is not made
+            if (smallest_new_piece(ex_, r.state, st_.vertex_count) < kMinTornPieceFaces) {
+                if (from < 0) refused_start_ = knife.given.front();
+                continue;
+            }
             st_ = std::move(r.state);
             tips_.record(pair, knife.start_vertex == kNone, vec3{0, 0, 0}, true, vec3{0, 0, 0}, TipSpace::tear);
             tear_budget_ -= step;
@@ -446,6 +456,7 @@ private:
     float edge_;                 // mean rest edge length at creation: a crack's step
     uint32_t fresh_limit_;       // vertices below it were not made by cuts or tears
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
+    vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused
 };
 
 }  // namespace tc
