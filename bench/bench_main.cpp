@@ -72,6 +72,19 @@ struct CutSamples {
     }
 };
 
+// The smallest corner angle (degrees) of a mesh's faces, in rest positions.
+double smallest_angle_deg(const std::vector<tc::vec3>& p, const std::vector<uint32_t>& f) {
+    double best = 180;
+    for (size_t i = 0; i + 2 < f.size(); i += 3)
+        for (int k = 0; k < 3; ++k) {
+            const tc::vec3 a = p[f[i + k]], b = p[f[i + (k + 1) % 3]], c = p[f[i + (k + 2) % 3]];
+            const tc::vec3 u = b - a, v = c - a;
+            const double cr = tc::length(tc::cross(u, v)), d = tc::dot(u, v);
+            best = std::min(best, std::atan2(cr, d) * 180.0 / 3.14159265358979);
+        }
+    return best;
+}
+
 struct Bench {
     Options opt;
     std::unique_ptr<tc::Backend> be;
@@ -114,6 +127,14 @@ struct Bench {
                     step_floor * 1e3, launches);
     }
 
+    // What a scene's cuts or tears left: pieces and the smallest angle, beside
+    // the input mesh's own smallest angle.
+    void print_quality(tc::Cloth& c, const tc::HostMesh& m) {
+        const tc::ClothSnapshot s = c.snapshot();
+        std::printf("%-6s %-22s %9s (%u piece(s), smallest angle %.2f deg; the input's %.2f deg)\n", name.c_str(), "", "",
+                    c.pieces(nullptr), smallest_angle_deg(s.rest, s.faces), smallest_angle_deg(m.positions, m.faces));
+    }
+
     // Paper scene 16: the curtain cut in six directions, one cut a frame.
     void scene16(const std::string& file, const std::string& label) {
         tc::HostMesh m;
@@ -141,6 +162,7 @@ struct Bench {
             }
             V = c->vertex_count();
             E = uint32_t(c->snapshot().edges.size() / 2);
+            if (r + 1 == opt.reps) print_quality(*c, m);
         }
         const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames),
                       te = tcb::summarize(tethers);
@@ -196,8 +218,7 @@ struct Bench {
         const Summary st = tcb::summarize(steps), ct = tcb::summarize(cuts), fr = tcb::summarize(frames);
         print_row("17 drag cut", faces, st, &ct, &fr, 0, tcb::summarize(launches).median);
         // a drag from 0.05 to 0.95 stays inside: one piece, however many strokes
-        std::printf("%-6s %-22s %9s (the drag left %u piece(s), %u faces)\n", name.c_str(), "", "", c->pieces(nullptr),
-                    c->face_count());
+        print_quality(*c, m);
         std::printf("%-6s %-22s %9s (step includes the tethers' rebuild after each cut: %.3f ms)\n", name.c_str(), "",
                     "", tcb::summarize(tethers).median * 1e3);
         out.push_back(json{{"backend", name},
@@ -240,6 +261,7 @@ struct Bench {
         std::printf("%-6s %-22s %9u %10.3f %10s %10.3f %10s %8s  (%u tears, %u pieces)\n", name.c_str(),
                     label.c_str(), uint32_t(m.faces.size() / 3), sp.median * 1e3, "-", st.median * 1e3, "-", "-",
                     c->tears(), c->pieces(nullptr));
+        print_quality(*c, m);
         out.push_back(json{{"backend", name},
                            {"scene", label},
                            {"faces", uint32_t(m.faces.size() / 3)},

@@ -322,6 +322,7 @@ public:
                 tips_.move(from[end], end == 0 ? last : first);
                 return 0;
             }
+            drop_turns_near(knife, end, t.at, 0.5f * edge_);
         }
         if (from[0] < 0) {
             tips_.prepend_held(knife, space);
@@ -385,6 +386,24 @@ public:
     }
 
 private:
+    // Drops the knife's inner pairs within d of a tip it starts (end 0) or
+    // ends (end 1) at: a turn a hair from the tip vertex would put a face
+    // CutPoint beside it, and the margin moves that point off the knife.
+    static void drop_turns_near(Knife& k, int end, vec3 p, float d) {
+        auto near = [&](uint32_t j) {
+            const vec3 u = k.b[j] - k.a[j], r = p - k.a[j];
+            const float uu = dot(u, u);
+            const vec3 off = uu > 0.0f ? r - u * (dot(r, u) / uu) : r;
+            return dot(off, off) < d * d;
+        };
+        while (k.size() > 2) {
+            const uint32_t j = end == 0 ? 1 : k.size() - 2;
+            if (!near(j)) break;
+            k.a.erase(k.a.begin() + j);
+            k.b.erase(k.b.begin() + j);
+            if (j < k.given.size()) k.given.erase(k.given.begin() + j);
+        }
+    }
     // True if every line of the knife's ribbon passes within d of p.
     static bool within(const Knife& k, vec3 p, float d) {
         for (uint32_t j = 0; j < k.size(); ++j) {

@@ -1,7 +1,7 @@
 // cut_mesh.h - a cut from start to commit, the stages in order:
 //   edge_crossings -> snap_nodes -> face_cutinfo -> edge_cut_bits -> refine_mesh (counts,
 //   scans, new nodes, new faces) -> build_topology of the refined mesh ->
-//   node_wedges (node mapping) -> final attributes -> topology and
+//   node_wedges (node mapping) -> final attributes -> flip_edges -> topology and
 //   constraint rebuild.
 // Everything stays in the backend's memory; only counts come back to the host
 // to size the next arrays. The input state is only read: the caller swaps in
@@ -15,6 +15,7 @@
 #include "core/gather_vertices.h"
 #include "remesh/edge_crossings.h"
 #include "remesh/face_cutinfo.h"
+#include "remesh/flip_edges.h"
 #include "remesh/knife.h"
 #include "remesh/node_wedges.h"
 #include "remesh/refine_mesh.h"
@@ -83,10 +84,13 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
 
     Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, F + 1);
     Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
+    // nodes near a crossing (within kSlideSnap of the edge, farther than a
+    // bend would reach: a CutPoint near a node makes thin faces) slide onto
+    // the knife rather than bend it; then the crossings again, on the
+    // snapped nodes, with the bend's own threshold
     edge_crossings(ex, E, st.topo.edges.data(), pos,
-                   KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
-    // nodes near a crossing slide onto the knife rather than bend it; then
-    // the crossings again, on the snapped nodes
+                   KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, fmaxf(snap, kSlideSnap),
+                   est.data(), et.data());
     VertexAttributes snapped;
     Array<uint32_t> moved;
     const SegmentsView segs = knife_segments_view(knife, inner, ksp, ksq);
@@ -142,6 +146,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
         });
     }
     out.faces = std::move(wm.faces);
+    flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, moved.data(), V);
     ex.stamp(6);
     out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
     out.con = build_constraints(ex, out, sp);

@@ -25,6 +25,9 @@
 
 namespace tc {
 
+// A node slides onto a crossing within this fraction of its edge.
+constexpr float kSlideSnap = 0.3f;
+
 namespace snap_detail {
 
 // Smallest angle (as its sine, squared, scaled by the squared edge product,

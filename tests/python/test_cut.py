@@ -109,9 +109,15 @@ def test_cut_splits_square_into_two_pieces(ctx):
     assert faces > 0
     assert cloth.piece_count() == 2
     np.testing.assert_allclose(_rest_piece_areas(cloth), [0.3, 0.7], atol=1e-4)
-    # old vertices keep their meaning; new ones are appended
+    # old vertices keep their meaning (new ones are appended): each is where it
+    # was, or slid along an edge onto the knife (x = 0.3), less than 0.3 of an edge
     assert cloth.vertex_count > v_before
-    np.testing.assert_array_equal(cloth.rest_positions[:v_before], rest_before)
+    rest_after = cloth.rest_positions[:v_before]
+    moved = np.linalg.norm(rest_after - rest_before, axis=1)
+    slid = moved > 1e-6
+    np.testing.assert_allclose(rest_after[slid, 0], 0.3, atol=1e-5)
+    assert np.all(moved < 0.3 * np.sqrt(2) / 16)
+    np.testing.assert_array_equal(rest_after[~slid], rest_before[~slid])
     # every piece lies on its side of x = 0.3
     ids, x = cloth.piece_ids(), cloth.rest_positions
     left = ids[np.argmin(x[:, 0])]

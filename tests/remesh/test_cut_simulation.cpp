@@ -2,6 +2,7 @@
 // knives on the deformed cloth, no pop, mass and pins carried across, the
 // solver going on over the new topology; the paper's scene 16 (six cuts at
 // three resolutions) on the irregular scene meshes.
+#include "remesh/snap_nodes.h"
 #include "remesh_support.h"
 #include "scene_obj.h"
 
@@ -60,7 +61,7 @@ TEST(CutSimulation, WorldCutOfADeformedCurtainKeepsMassPinsAndShape) {
         if (after.x[i].x == before.x[i].x && after.v[i].y == before.v[i].y) continue;
         ++moved;
         EXPECT_NEAR(after.x[i].x, 0.45f, 1e-5f) << "vertex " << i << " moved off the knife";
-        EXPECT_LT(tc::length(after.x[i] - before.x[i]), 0.1f * 0.08f) << "vertex " << i << " moved past the snap";
+        EXPECT_LT(tc::length(after.x[i] - before.x[i]), tc::kSlideSnap * 0.08f) << "vertex " << i << " slid past the snap";
     }
     std::printf("%d old vertices slid onto the knife\n", moved);
     double worst = 0;
