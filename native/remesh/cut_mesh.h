@@ -146,7 +146,8 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
         });
     }
     out.faces = std::move(wm.faces);
-    flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, moved.data(), V);
+    flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, moved.data(), V, knife.start_vertex,
+               knife.end_vertex);
     ex.stamp(6);
     out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
     out.con = build_constraints(ex, out, sp);

@@ -11,7 +11,8 @@
 // picked it (so no two flips share a face), a few rounds.
 //
 // In:  #F by 3 faces (rewritten in place), #V rest positions, which vertices
-//      the cut made or moved (vertices at or past first_new, or moved[v]).
+//      the cut made, moved or went on from (vertices at or past first_new,
+//      moved[v], the crack tips it started or ended at).
 #pragma once
 
 #include "core/math.h"
@@ -36,7 +37,8 @@ constexpr int kFlipRounds = 3;
 
 template <class Ex>
 void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
-                const uint32_t* moved, uint32_t moved_count) {
+                const uint32_t* moved, uint32_t moved_count, uint32_t start_vertex = kNone,
+                uint32_t end_vertex = kNone) {
     using namespace flip_detail;
     Memory& mem = ex.memory();
     Array<uint32_t> pick(mem, F);
@@ -61,7 +63,9 @@ void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, 
             const uint32_t d = faces[3 * g + kg];
             const uint32_t q[4] = {a, b, c, d};
             bool near_cut = false;
-            for (uint32_t v : q) near_cut = near_cut || v >= first_new || (v < moved_count && moved[v]);
+            for (uint32_t v : q)
+                near_cut = near_cut || v >= first_new || (v < moved_count && moved[v]) || v == start_vertex ||
+                           v == end_vertex;
             if (!near_cut) return;
             // the quad a d b c must be flat and convex at a and b
             const vec3 n1 = cross(X[b] - X[a], X[c] - X[a]), n2 = cross(X[a] - X[b], X[d] - X[b]);
