@@ -284,7 +284,16 @@ TC_API tc_status tc_cloth_read_indices(const tc_cloth* cloth, uint32_t* out_indi
  * triangles are made, and the two sides separate. A knife that misses
  * changes nothing. out_faces_cut_or_null receives the number of faces cut.
  * Vertex indices below the old vertex count keep their meaning; new
- * vertices are appended. */
+ * vertices are appended. A vertex within 0.3 of an edge of the knife (not
+ * pinned) slides along that edge onto it, rest and current position, uv and
+ * velocity together, so that the new boundary lies on the knife.
+ *
+ * Strokes compose, as a mouse drag delivers them: a cut whose first point is
+ * the last point of an earlier cut (to 1e-6 of its size), given the same
+ * way (world, rest or screen), goes on from that cut's crack tip, wherever
+ * the cloth has moved since; one whose last point is a tip closes on it. A
+ * stroke from a tip that stays within half an edge of it, or a stroke that
+ * cuts nothing, is held and cuts with the next one (out_faces_cut 0). */
 TC_API tc_status tc_cloth_cut(tc_cloth* cloth, const float* points_xyz, uint32_t point_count,
                               const float blade_xyz[3], uint32_t* out_faces_cut_or_null);
 /* The same against the rest (material) shape, for cuts planned on the pattern. */
