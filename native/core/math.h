@@ -39,6 +39,15 @@ TC_HD TC_INLINE vec3 cross(vec3 a, vec3 b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
 TC_HD TC_INLINE float length(vec3 a) { return sqrtf(dot(a, a)); }
+
+// sin^2 of a triangle's smallest angle (the one between its two longer
+// sides): 4 A^2 / (product of those sides' squared lengths); 0 if degenerate.
+TC_HD TC_INLINE float smallest_angle_sin2(vec3 p, vec3 q, vec3 r) {
+    const vec3 n = cross(q - p, r - p);
+    const float lpq = dot(q - p, q - p), lqr = dot(r - q, r - q), lrp = dot(p - r, p - r);
+    const float m = fmaxf(lpq * lqr, fmaxf(lqr * lrp, lrp * lpq));
+    return m > 0.0f ? dot(n, n) / m : 0.0f;
+}
 TC_HD TC_INLINE vec3 lerp(vec3 a, vec3 b, float t) { return a + (b - a) * t; }
 
 TC_HD TC_INLINE vec2 operator+(vec2 a, vec2 b) { return {a.x + b.x, a.y + b.y}; }

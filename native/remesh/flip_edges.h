@@ -21,17 +21,6 @@
 
 namespace tc {
 
-namespace flip_detail {
-
-// sin^2 of a triangle's smallest angle (between its two longer sides).
-TC_HD TC_INLINE float quality(vec3 p, vec3 q, vec3 r) {
-    const vec3 n = cross(q - p, r - p);
-    const float lpq = dot(q - p, q - p), lqr = dot(r - q, r - q), lrp = dot(p - r, p - r);
-    const float m = fmaxf(lpq * lqr, fmaxf(lqr * lrp, lrp * lpq));
-    return m > 0.0f ? dot(n, n) / m : 0.0f;
-}
-
-}  // namespace flip_detail
 
 constexpr int kFlipRounds = 3;
 
@@ -39,7 +28,6 @@ template <class Ex>
 void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
                 const uint32_t* moved, uint32_t moved_count, uint32_t start_vertex = kNone,
                 uint32_t end_vertex = kNone) {
-    using namespace flip_detail;
     Memory& mem = ex.memory();
     Array<uint32_t> pick(mem, F);
     uint32_t* pk = pick.data();
@@ -72,8 +60,8 @@ void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, 
             if (!(dot(n1, n2) >= 0.999f * length(n1) * length(n2))) return;
             const vec3 m1 = cross(X[d] - X[a], X[c] - X[a]), m2 = cross(X[b] - X[d], X[c] - X[d]);
             if (!(dot(m1, n1) > 0.0f && dot(m2, n1) > 0.0f)) return;
-            const float before = fminf(quality(X[a], X[b], X[c]), quality(X[b], X[a], X[d]));
-            const float after = fminf(quality(X[a], X[d], X[c]), quality(X[d], X[b], X[c]));
+            const float before = fminf(smallest_angle_sin2(X[a], X[b], X[c]), smallest_angle_sin2(X[b], X[a], X[d]));
+            const float after = fminf(smallest_angle_sin2(X[a], X[d], X[c]), smallest_angle_sin2(X[d], X[b], X[c]));
             if (!(after > before * 1.0001f)) return;
             // c and d must not be joined already (the flip would double that edge)
             for (uint32_t i = off[c]; i < off[c + 1]; ++i) {

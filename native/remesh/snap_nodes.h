@@ -28,21 +28,6 @@ namespace tc {
 // A node slides onto a crossing within this fraction of its edge.
 constexpr float kSlideSnap = 0.3f;
 
-namespace snap_detail {
-
-// Smallest angle (as its sine, squared, scaled by the squared edge product,
-// compared through cosines is costlier): here, 4 A^2 / (|a|^2 |b|^2) over
-// the corners, i.e. sin^2 of the smallest corner angle.
-TC_HD TC_INLINE float min_sin2(vec3 p, vec3 q, vec3 r) {
-    const vec3 n = cross(q - p, r - p);
-    const float a2 = dot(n, n);
-    const float lpq = dot(q - p, q - p), lqr = dot(r - q, r - q), lrp = dot(p - r, p - r);
-    // the smallest angle is opposite the shortest side: between the two longer
-    const float m = fmaxf(lpq * lqr, fmaxf(lqr * lrp, lrp * lpq));
-    return m > 0.0f ? a2 / m : 0.0f;
-}
-
-}  // namespace snap_detail
 
 // Rounds of the independent set: a node that lost to a neighbour may slide
 // once that neighbour is on the knife.
@@ -52,7 +37,6 @@ template <class Ex>
 void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const float* param, SegmentsView segs,
                 const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves) {
     const uint32_t start_vertex = segs.start_vertex, end_vertex = segs.end_vertex;
-    using namespace snap_detail;
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
     Array<float> want(mem, V);        // the fraction a node would slide (2: none)
@@ -176,7 +160,7 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
                 const vec3 n0 = cross(orr[a] - orr[v], orr[b] - orr[v]), n1 = cross(orr[a] - Xn, orr[b] - Xn);
                 const vec3 m0 = cross(ox[a] - ox[v], ox[b] - ox[v]), m1 = cross(ox[a] - xn, ox[b] - xn);
                 if (!(dot(n0, n1) >= 0.2f * dot(n0, n0)) || !(dot(m0, m1) > 0.0f) ||
-                    !(min_sin2(Xn, orr[a], orr[b]) >= 0.25f * min_sin2(orr[v], orr[a], orr[b]))) {
+                    !(smallest_angle_sin2(Xn, orr[a], orr[b]) >= 0.25f * smallest_angle_sin2(orr[v], orr[a], orr[b]))) {
                     wn[v] = 2;  // stays; only its own entry is written, and only 1 is read below
                     return;
                 }
