@@ -158,3 +158,50 @@ TEST(Tear, TwoHandsPullingAClothApartTearItInTwo) {
     // the crack runs at the speed the desc allows: one mean edge a step at most
     EXPECT_LE(c->tears(), 200u);
 }
+
+TEST(Tear, ASoakOfStrokesPullsAndTearsKeepsEveryInvariant) {
+    // what a player does at once: a knife wandering over a hanging cloth one
+    // short stroke a frame (rest and world space in turns), random pulls, and
+    // tearing on; the invariants after every frame, no diverged step
+    auto be = backend_under_test();
+    for (int seed = 1; seed <= 2; ++seed) {
+        tc::HostMesh m;
+        if (seed == 1) {
+            if (!load_scene(scene_path("cloth_2822.obj"), m)) GTEST_SKIP();
+        } else {
+            m = grid_mesh(20, 20, 0.2f, seed);
+        }
+        tc::SolverParams sp;
+        sp.tear_strain = 1.4f;
+        auto c = be->create_cloth(m, sp, tc::CutParams{});
+        for (uint32_t i = 0; i < m.positions.size(); ++i)
+            if (m.positions[i].y > 1.0f - 1e-4f && i % 3 == 0) c->pin(i, m.positions[i]);
+        std::mt19937 rng(seed);
+        std::uniform_real_distribution<float> u(-0.1f, 1.1f), s(-0.05f, 0.05f);
+        const double area0 = total_area(m.positions, m.faces);
+        vec3 last{0, 0, 0};
+        int diverged = 0;
+        for (int f = 0; f < 100; ++f) {
+            if (f % 40 == 0) last = vec3{u(rng), u(rng), 0};
+            const vec3 seg[2] = {last, last + vec3{s(rng), s(rng), 0}};
+            c->cut(tc::knife_from_blade(seg, 2, vec3{0, 0, 0.3f}), (f / 40) % 2 == 0);
+            last = seg[1];
+            if (f % 7 == 0) c->pull(uint32_t(rng() % m.positions.size()), vec3{0, -3, 0});
+            try {
+                c->step(1.0f / 60.0f);
+            } catch (const tc::Error&) {
+                ++diverged;
+            }
+            const tc::ClothSnapshot snap = c->snapshot();
+            const std::string where = "seed " + std::to_string(seed) + " frame " + std::to_string(f);
+            expect_valid_mesh(snap, area0, where);
+            for (size_t q = 0; q < snap.faces.size() / 3; ++q)
+                ASSERT_GT(tri_area(snap.rest[snap.faces[3 * q]], snap.rest[snap.faces[3 * q + 1]],
+                                   snap.rest[snap.faces[3 * q + 2]]),
+                          0.0)
+                    << where;
+            if (HasFatalFailure()) return;
+        }
+        EXPECT_EQ(diverged, 0) << "seed " << seed;
+    }
+}
