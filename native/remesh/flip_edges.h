@@ -22,7 +22,7 @@
 namespace tc {
 
 
-constexpr int kFlipRounds = 3;
+constexpr int kFlipRounds = 2;
 
 template <class Ex>
 void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
