@@ -25,8 +25,14 @@
 
 namespace tc {
 
-// A node slides onto a crossing within this fraction of its edge.
+// A node slides onto a crossing within this fraction of its edge, if no face
+// around it loses half its smallest angle or drops below 15 degrees (or
+// below its own smallest angle, where that was less).
 constexpr float kSlideSnap = 0.3f;
+TC_HD TC_INLINE float slide_keeps(float old_sin2) {
+    const float sin2_15 = 0.067f;
+    return fmaxf(0.25f * old_sin2, fminf(old_sin2, sin2_15));
+}
 
 
 // Rounds of the independent set: a node that lost to a neighbour may slide
@@ -160,7 +166,7 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
                 const vec3 n0 = cross(orr[a] - orr[v], orr[b] - orr[v]), n1 = cross(orr[a] - Xn, orr[b] - Xn);
                 const vec3 m0 = cross(ox[a] - ox[v], ox[b] - ox[v]), m1 = cross(ox[a] - xn, ox[b] - xn);
                 if (!(dot(n0, n1) >= 0.2f * dot(n0, n0)) || !(dot(m0, m1) > 0.0f) ||
-                    !(smallest_angle_sin2(Xn, orr[a], orr[b]) >= 0.25f * smallest_angle_sin2(orr[v], orr[a], orr[b]))) {
+                    !(smallest_angle_sin2(Xn, orr[a], orr[b]) >= slide_keeps(smallest_angle_sin2(orr[v], orr[a], orr[b])))) {
                     wn[v] = 2;  // stays; only its own entry is written, and only 1 is read below
                     return;
                 }
