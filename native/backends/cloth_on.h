@@ -255,7 +255,8 @@ public:
         knife = knife_from_blade(pts, 2, t.normal * step);
         knife.start_vertex = read_tip(ex_, st_, tips_.slots(), uint32_t(slot), true).vertex;
         return knife.start_vertex != kNone;
-    }    uint32_t tears() const override { return tears_; }
+    }
+    uint32_t tears() const override { return tears_; }
     double last_step_seconds() const override { return step_seconds_; }
 
     void pin(uint32_t i, vec3 world_target) override {
