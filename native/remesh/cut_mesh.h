@@ -56,9 +56,21 @@ inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inn
     return v;
 }
 
+// True if a face's 2A / (|e1|^2 + |e2|^2) is below 1e-7 (creation's test).
+template <class Ex>
+bool has_degenerate_face(Ex& ex, uint32_t F, const uint32_t* faces, const vec3* X) {
+    Array<uint32_t> bad(ex.memory(), F);
+    uint32_t* b = bad.data();
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const vec3 a = X[faces[3 * f]], e1 = X[faces[3 * f + 1]] - a, e2 = X[faces[3 * f + 2]] - a;
+        b[f] = length(cross(e1, e2)) > 1e-7f * (dot(e1, e1) + dot(e2, e2)) ? 0u : 1u;
+    });
+    return F && ex.reduce_max(b, F) != 0;
+}
+
 template <class Ex>
 CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_space, const CutParams& cp,
-                   const SolverParams& sp, CutTimings& tm, uint32_t* tips_out = nullptr) {
+                   const SolverParams& sp, CutTimings& tm, uint32_t* tips_out = nullptr, bool slide = true) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
     CutResult res;
@@ -94,7 +106,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     VertexAttributes snapped;
     Array<uint32_t> moved;
     const SegmentsView segs = knife_segments_view(knife, inner, ksp, ksq);
-    snap_nodes(ex, st, est.data(), et.data(), segs, pos, snapped, moved);
+    snap_nodes(ex, st, est.data(), et.data(), segs, pos, snapped, moved, slide);
     pos = rest_space ? snapped.rest.data() : snapped.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos,
                    KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
@@ -146,9 +158,15 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
         });
     }
     out.faces = std::move(wm.faces);
-    flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, moved.data(), V, knife.start_vertex,
-               knife.end_vertex);
+    if (slide)
+        flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, moved.data(), V,
+                   knife.start_vertex, knife.end_vertex);
     ex.stamp(6);
+    // Should a face of (near) zero rest area, which creation would refuse,
+    // come of slides or flips (seen once, where an earlier face was already
+    // that thin), the cut is made again the paper's way: no slides, no flips.
+    if (slide && has_degenerate_face(ex, out.face_count, out.faces.data(), out.rest.data()))
+        return cut_mesh(ex, st, knife, rest_space, cp, sp, tm, tips_out, false);
     out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
     out.con = build_constraints(ex, out, sp);
     ex.stamp(7);

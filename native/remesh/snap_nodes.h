@@ -41,7 +41,7 @@ constexpr int kSnapRounds = 3;
 
 template <class Ex>
 void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const float* param, SegmentsView segs,
-                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves) {
+                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, bool slide = true) {
     const uint32_t start_vertex = segs.start_vertex, end_vertex = segs.end_vertex;
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
@@ -110,7 +110,7 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
         }
     });
 
-    for (int round = 0; round < kSnapRounds; ++round) {
+    for (int round = 0; round < (slide ? kSnapRounds : 0); ++round) {
         // 1. what each node would do: slide along its nearest crossing's
         // edge (not towards a node already on the knife)
         ex.for_each(V, [=] TC_HD(uint32_t v) {
