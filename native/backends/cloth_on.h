@@ -253,8 +253,8 @@ public:
         const TipLoad& t = h[slot];
         const vec3 pts[2] = {t.at, t.at + t.line * step};
         knife = knife_from_blade(pts, 2, t.normal * step);
-        knife.start_vertex = read_tip(ex_, st_, tips_.slots(), uint32_t(slot), true).vertex;
-        return knife.start_vertex != kNone;
+        knife.start_vertex = t.vertex;
+        return true;
     }
     uint32_t tears() const override { return tears_; }
     double last_step_seconds() const override { return step_seconds_; }
@@ -391,15 +391,9 @@ private:
     // ends (end 1) at: a turn a hair from the tip vertex would put a face
     // CutPoint beside it, and the margin moves that point off the knife.
     static void drop_turns_near(Knife& k, int end, vec3 p, float d) {
-        auto near = [&](uint32_t j) {
-            const vec3 u = k.b[j] - k.a[j], r = p - k.a[j];
-            const float uu = dot(u, u);
-            const vec3 off = uu > 0.0f ? r - u * (dot(r, u) / uu) : r;
-            return dot(off, off) < d * d;
-        };
         while (k.size() > 2) {
             const uint32_t j = end == 0 ? 1 : k.size() - 2;
-            if (!near(j)) break;
+            if (!(line_distance2(k, j, p) < d * d)) break;
             k.a.erase(k.a.begin() + j);
             k.b.erase(k.b.begin() + j);
             if (j < k.given.size()) k.given.erase(k.given.begin() + j);
@@ -407,13 +401,16 @@ private:
     }
     // True if every line of the knife's ribbon passes within d of p.
     static bool within(const Knife& k, vec3 p, float d) {
-        for (uint32_t j = 0; j < k.size(); ++j) {
-            const vec3 u = k.b[j] - k.a[j], r = p - k.a[j];
-            const float uu = dot(u, u);
-            const vec3 off = uu > 0.0f ? r - u * (dot(r, u) / uu) : r;
-            if (!(dot(off, off) < d * d)) return false;
-        }
+        for (uint32_t j = 0; j < k.size(); ++j)
+            if (!(line_distance2(k, j, p) < d * d)) return false;
         return true;
+    }
+    // Squared distance from p to the line of the ribbon's pair j.
+    static float line_distance2(const Knife& k, uint32_t j, vec3 p) {
+        const vec3 u = k.b[j] - k.a[j], r = p - k.a[j];
+        const float uu = dot(u, u);
+        const vec3 off = uu > 0.0f ? r - u * (dot(r, u) / uu) : r;
+        return dot(off, off);
     }
 
     // Objects with a centre c (colliders, heat sources) in the local frame,

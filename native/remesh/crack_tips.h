@@ -93,7 +93,6 @@ public:
         rec_[s].age = ++clock_;
     }
     bool live(uint32_t s) const { return rec_[s].live; }
-    TipSpace space(uint32_t s) const { return rec_[s].space; }
     // A tear moved the crack on from slot s into pair p's end.
 
     // A stroke that cut nothing (it stayed inside one face, or off the cloth)

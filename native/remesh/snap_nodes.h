@@ -44,7 +44,7 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
                 const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, bool slide = true) {
     const uint32_t start_vertex = segs.start_vertex, end_vertex = segs.end_vertex;
     Memory& mem = ex.memory();
-    const uint32_t V = st.vertex_count, E = st.topo.edge_count;
+    const uint32_t V = st.vertex_count;
     Array<float> want(mem, V);        // the fraction a node would slide (2: none)
     Array<uint32_t> along(mem, V);    // ... towards this vertex
     moves = Array<uint32_t>(mem, V);  // 1 once it slid
@@ -63,7 +63,6 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
     const uint32_t* edges = st.topo.edges.data();
     const uint32_t* pinned = st.pinned.data();
     const vec3* X0 = st.rest.data();
-    const vec3* x0 = st.x.data();
     moves.set_zero();
 
     // the snapped attributes, updated round by round
@@ -77,7 +76,7 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
     Array<uint32_t> straight(mem, V);
     uint32_t* sb = straight.data();
     ex.for_each(V, [=] TC_HD(uint32_t v) {
-        uint32_t nb = 0, met = 0;
+        uint32_t nb = 0;
         vec3 bdir[2] = {vec3{0, 0, 0}, vec3{0, 0, 0}};
         for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
             const uint32_t f = corners[i] / 3, k = corners[i] % 3;
@@ -87,11 +86,9 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
                 const bool lo = edges[2 * e] == v;
                 if (nb < 2) bdir[nb] = X0[lo ? edges[2 * e + 1] : edges[2 * e]] - X0[v];
                 ++nb;
-                if (status[e] == (lo ? kEdgeSnapLo : kEdgeSnapHi)) met = 1;
             }
         }
         bd[v] = nb ? 1u : 0u;
-        (void)met;
         const vec3 c = cross(bdir[0], bdir[1]);
         sb[v] = nb == 0 || (nb == 2 && dot(bdir[0], bdir[1]) < 0.0f &&
                             dot(c, c) <= 1e-8f * dot(bdir[0], bdir[0]) * dot(bdir[1], bdir[1]));

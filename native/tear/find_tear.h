@@ -59,7 +59,8 @@ struct Held {
 // rings of the tip vertex, the tear line there, pointing ahead of the crack
 // (away from the crack's last edge), and the tip's rest position.
 struct TipLoad {
-    float stretch;  // 0 where the slot holds no tip
+    uint32_t vertex;  // the tip's vertex (kNone where the slot holds none)
+    float stretch;    // 0 where the slot holds no tip
     vec3 at;
     vec3 line;
     vec3 normal;  // of the rest shape at the tip (unit)
@@ -78,12 +79,13 @@ void tip_loads(Ex& ex, const ClothState& st, const uint32_t* slots, uint32_t S, 
     const vec3* X = st.rest.data();
     const float* dinv = st.con.face_dinv.data();
     ex.for_each(S, [=] TC_HD(uint32_t s) {
-        TipLoad r{0.0f, vec3{0.0f, 0.0f, 0.0f}, vec3{0.0f, 0.0f, 0.0f}, vec3{0.0f, 0.0f, 0.0f}};
+        TipLoad r{kNone, 0.0f, vec3{0.0f, 0.0f, 0.0f}, vec3{0.0f, 0.0f, 0.0f}, vec3{0.0f, 0.0f, 0.0f}};
         const uint32_t v = slots[s];
         if (v >= V) {
             out[s] = r;
             return;
         }
+        r.vertex = v;
         r.at = X[v];
         // behind the tip: the crack's last edge, whose far end sits on both
         // sides of the crack (two boundary edges from the tip)
