@@ -286,7 +286,11 @@ TC_API tc_status tc_cloth_read_indices(const tc_cloth* cloth, uint32_t* out_indi
  * Vertex indices below the old vertex count keep their meaning; new
  * vertices are appended. A vertex within 0.3 of an edge of the knife (not
  * pinned) slides along that edge onto it, rest and current position, uv and
- * velocity together, so that the new boundary lies on the knife.
+ * velocity together, so that the new boundary lies on the knife. A vertex
+ * beside the new boundary (not pinned, not pulled) may then move by less than
+ * an edge, over the surface or along a straight boundary, where that widens
+ * the thinnest face around it; it stays a point of the cloth as it was
+ * (all its attributes interpolated there), and no piece changes its area.
  *
  * Strokes compose, as a mouse drag delivers them: a cut whose first point is
  * the last point of an earlier cut (to 1e-6 of its size), given the same

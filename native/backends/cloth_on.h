@@ -85,8 +85,18 @@ inline float mean_edge_length(const HostMesh& m) {
     return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size()));
 }
 
-// A tear never cuts off a piece of fewer faces than this.
+// A tear never cuts off a piece of less rest area than this many of the
+// cloth's mean faces (as created).
 constexpr uint32_t kMinTornPieceFaces = 12;
+
+inline float mean_face_area(const HostMesh& m) {
+    double sum = 0;
+    for (size_t f = 0; f + 2 < m.faces.size(); f += 3) {
+        const vec3 a = m.positions[m.faces[f]];
+        sum += 0.5 * double(length(cross(m.positions[m.faces[f + 1]] - a, m.positions[m.faces[f + 2]] - a)));
+    }
+    return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size() / 3));
+}
 
 template <class T>
 void write_one(Array<T>& a, uint32_t i, const T& value) {
@@ -104,7 +114,7 @@ class ClothOn final : public Cloth {
 public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
         : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)),
-          edge_(mean_edge_length(m)), fresh_limit_(st_.vertex_count) {
+          edge_(mean_edge_length(m)), face_area_(mean_face_area(m)), fresh_limit_(st_.vertex_count) {
         tips_.init(ex.memory());
     }
 
@@ -224,7 +234,7 @@ public:
             if (from >= 0) tips_.consume(from);  // run on, or stuck: either way this tip is done
             if (r.faces_cut == 0) continue;
             // no crumbs: a tear that would leave a piece of a few faces is not made
-            if (smallest_new_piece(ex_, r.state, st_.vertex_count) < kMinTornPieceFaces) {
+            if (smallest_new_piece(ex_, r.state, st_.vertex_count, face_area_) < kMinTornPieceFaces * 256u) {
                 if (from < 0) refused_start_ = knife.given.front();
                 continue;
             }
@@ -471,6 +481,7 @@ private:
     double heat_seconds_ = 0;
     CrackTips tips_;
     float edge_;                 // mean rest edge length at creation: a crack's step
+    float face_area_;            // mean rest face area at creation: a crumb's measure
     uint32_t fresh_limit_;       // vertices below it were not made by cuts or tears
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
     vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused

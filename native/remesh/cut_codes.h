@@ -32,7 +32,15 @@ enum : uint32_t {
 //              CutPoint is voted whole (both bits)
 //   bits 16-17 the knife's start (16) or end (17) lies in the face: its face
 //              CutPoint is the tip a later stroke goes on from
-enum : uint32_t { kFaceTipStart = 1u << 16, kFaceTipEnd = 1u << 17 };
+//   bits 18-19 the knife's start (18) or end (19) lies in the face too near
+//              its sides for a CutPoint: the face is not cut, and its one
+//              port (an edge CutPoint, or the node in bits 4-6) is the tip
+enum : uint32_t {
+    kFaceTipStart = 1u << 16,
+    kFaceTipEnd = 1u << 17,
+    kFaceTipStartAtPort = 1u << 18,
+    kFaceTipEndAtPort = 1u << 19,
+};
 struct FaceCode {
     TC_HD static uint32_t cp_mask(uint32_t c) { return c & 7u; }
     TC_HD static bool face_cp(uint32_t c) { return (c >> 3) & 1u; }

@@ -19,6 +19,7 @@
 #include "remesh/knife.h"
 #include "remesh/node_wedges.h"
 #include "remesh/refine_mesh.h"
+#include "remesh/smooth_nodes.h"
 #include "remesh/snap_nodes.h"
 #include "solver/build_constraints.h"
 #include "topology/build_topology.h"
@@ -168,6 +169,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     if (slide && has_degenerate_face(ex, out.face_count, out.faces.data(), out.rest.data()))
         return cut_mesh(ex, st, knife, rest_space, cp, sp, tm, tips_out, false);
     out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
+    if (slide) smooth_nodes(ex, out, V, moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
     out.con = build_constraints(ex, out, sp);
     ex.stamp(7);
 

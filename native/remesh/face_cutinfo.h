@@ -96,6 +96,34 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
 
         uint32_t code = cps;
         float fb[3] = {0.0f, 0.0f, 0.0f};
+        // A crack tip in a face it entered once: the CutPoint goes back along
+        // the knife from the tip until `margin` inside the face, so the crack
+        // stays on the knife (pushed inwards, it would kink off it and leave
+        // thin faces about the tip). Where no point of the knife in the face
+        // is that far inside, the crack ends at the port instead if that is
+        // an edge CutPoint (see below); a node port (the crack tip the knife goes on
+        // from, or a snapped node) keeps the CutPoint pushed inwards, or the
+        // stroke would cut nothing.
+        if (ports == 1 && inner == 1 && tips) {
+            float lo = 0.0f, hi = 1.0f;
+            for (int i = 0; i < 3; ++i) {
+                const float d = ib[i] - pb[i], need = margin - pb[i];
+                if (d > 0.0f) lo = fmaxf(lo, need / d);
+                else if (d < 0.0f) hi = fminf(hi, need / d);
+                else if (need > 0.0f) hi = -1.0f;
+            }
+            // (at the end of a knife that goes on from a crack tip at its
+            // other end only: a fresh crack of one edge would not open)
+            const bool other_end_at_tip =
+                (tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone;
+            if (!(lo <= hi) && cps != 0u && other_end_at_tip) {
+                codes[f] = cps | (nodes << 4) | (tips << 2);  // the AtPort bits
+                bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
+                return;
+            }
+            if (lo <= hi)
+                for (int i = 0; i < 3; ++i) ib[i] = pb[i] + (ib[i] - pb[i]) * hi;
+        }
         if (ports >= 1 && (inner > 0 || ports >= 3)) {
             code |= 8u | (nodes << 4);
             if (inner > 0) {

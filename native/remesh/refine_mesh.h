@@ -140,6 +140,17 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
         ex.for_each(2, [=] TC_HD(uint32_t i) { tips_out[i] = kNone; });
         ex.for_each(F, [=] TC_HD(uint32_t f) {
             const uint32_t c = code[f];
+            if (c & (kFaceTipStartAtPort | kFaceTipEndAtPort)) {
+                // the tip is the face's one port: an edge CutPoint or a node
+                uint32_t i = kNone;
+                for (uint32_t k = 0; k < 3; ++k) {
+                    if ((FaceCode::cp_mask(c) >> k) & 1u) i = V + ecp_i[fe[3 * f + k]];
+                    if ((FaceCode::node_ports(c) >> k) & 1u) i = faces[3 * f + k];
+                }
+                if (c & kFaceTipStartAtPort) atomic_min(tips_out, i);
+                if (c & kFaceTipEndAtPort) atomic_min(tips_out + 1, i);
+                return;
+            }
             if (!FaceCode::face_cp(c)) return;
             const uint32_t i = fcp_base + fcp_i[f];
             if (c & kFaceTipStart) atomic_min(tips_out, i);

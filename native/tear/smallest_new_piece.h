@@ -1,9 +1,14 @@
-// smallest_new_piece.h - how many faces the smallest piece a remesh touched
-// has: a tear that would cut off a crumb (a piece of a few faces) is not made.
+// smallest_new_piece.h - how big the smallest piece a remesh touched is: a
+// tear that would cut off a crumb is not made. Measured in rest area, not in
+// faces: the faces by a crack are small, and a flap of a dozen of them can
+// be a few faces' worth of cloth.
 //
-// In:  ClothState after the remesh, the first vertex index the remesh made
-//      (pieces holding a vertex at or past it are the ones it touched).
-// Out: the face count of the smallest such piece (kNone if none).
+// In:  ClothState after the remesh (its constraints' #F rest areas), the
+//      first vertex index the remesh made (pieces holding a vertex at or past
+//      it are the ones it touched), the area of one unit (a mean face).
+// Out: the smallest such piece's rest area in 1/256 units, summed in fixed
+//      point so that every backend and thread count gives the same answer
+//      (kNone if no piece was touched).
 #pragma once
 
 #include "core/cloth_state.h"
@@ -13,7 +18,7 @@
 namespace tc {
 
 template <class Ex>
-uint32_t smallest_new_piece(Ex& ex, const ClothState& st, uint32_t first_new_vertex) {
+uint32_t smallest_new_piece(Ex& ex, const ClothState& st, uint32_t first_new_vertex, float unit_area) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count;
     Array<uint32_t> ids(mem, V);
@@ -24,7 +29,12 @@ uint32_t smallest_new_piece(Ex& ex, const ClothState& st, uint32_t first_new_ver
     uint32_t* t = touched.data();
     const uint32_t* id = ids.data();
     const uint32_t* faces = st.faces.data();
-    ex.for_each(F, [=] TC_HD(uint32_t f) { atomic_add(&c[id[faces[3 * f]]], 1u); });
+    const float* area = st.con.face_area.data();
+    const float scale = 256.0f / unit_area;
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const float a = fminf(area[f] * scale, 16777216.0f);  // no overflow below 256 faces of 2^16 units
+        atomic_add(&c[id[faces[3 * f]]], a > 0.0f ? uint32_t(a + 0.5f) : 0u);
+    });
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const bool made = faces[3 * f] >= first_new_vertex || faces[3 * f + 1] >= first_new_vertex ||
                           faces[3 * f + 2] >= first_new_vertex;

@@ -141,9 +141,10 @@ void check_cut_across(tc_cloth* c, const Snapshot& before, uint32_t faces) {
     for (uint32_t i : after.idx) REQUIRE(i < after.vertices);
     // old vertex indices keep their meaning: the same position, rest position
     // and uv, or (a node within 0.3 of an edge of the knife) slid along that
-    // edge onto the knife: now on the line y = 0.03, its uv where its rest
-    // position says (uv = rest + 0.5 on this grid), moved less than 0.3 of
-    // the longest edge
+    // edge onto the knife: now on the line y = 0.03, moved less than 0.3 of
+    // the longest edge, or (beside the cut, to mend a thin face) moved less
+    // than an edge; either way its uv where its rest position says (uv =
+    // rest + 0.5 on this grid)
     for (uint32_t k = 0; k < before.vertices; ++k) {
         const double moved = length(at(after.rest, k) - at(before.rest, k));
         if (moved < 1e-6) {
@@ -152,8 +153,10 @@ void check_cut_across(tc_cloth* c, const Snapshot& before, uint32_t faces) {
             CHECK(after.uv[2 * k + 1] == before.uv[2 * k + 1]);
             continue;
         }
-        CHECK(std::fabs(at(after.rest, k).y - 0.03) < 1e-5);
-        CHECK(moved < 0.3 * 0.125 * 1.4143);
+        if (std::fabs(at(after.rest, k).y - 0.03) < 1e-5)
+            CHECK(moved < 0.3 * 0.125 * 1.4143);
+        else
+            CHECK(moved < 0.125);
         CHECK(std::fabs(after.uv[2 * k] - (at(after.rest, k).x + 0.5)) < 1e-5);
         CHECK(std::fabs(after.uv[2 * k + 1] - (at(after.rest, k).y + 0.5)) < 1e-5);
     }

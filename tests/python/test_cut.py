@@ -110,14 +110,17 @@ def test_cut_splits_square_into_two_pieces(ctx):
     assert cloth.piece_count() == 2
     np.testing.assert_allclose(_rest_piece_areas(cloth), [0.3, 0.7], atol=1e-4)
     # old vertices keep their meaning (new ones are appended): each is where it
-    # was, or slid along an edge onto the knife (x = 0.3), less than 0.3 of an edge
+    # was, or slid along an edge onto the knife (x = 0.3), less than 0.3 of an
+    # edge, or moved beside the cut to mend a thin face, less than an edge
     assert cloth.vertex_count > v_before
     rest_after = cloth.rest_positions[:v_before]
     moved = np.linalg.norm(rest_after - rest_before, axis=1)
-    slid = moved > 1e-6
-    np.testing.assert_allclose(rest_after[slid, 0], 0.3, atol=1e-5)
-    assert np.all(moved < 0.3 * np.sqrt(2) / 16)
-    np.testing.assert_array_equal(rest_after[~slid], rest_before[~slid])
+    changed = moved > 1e-6
+    slid = changed & (np.abs(rest_after[:, 0] - 0.3) <= 1e-5)
+    assert slid.sum() > 0
+    assert np.all(moved[slid] < 0.3 * np.sqrt(2) / 16)
+    assert np.all(moved[changed] < 1.0 / 16)
+    np.testing.assert_array_equal(rest_after[~changed], rest_before[~changed])
     # every piece lies on its side of x = 0.3
     ids, x = cloth.piece_ids(), cloth.rest_positions
     left = ids[np.argmin(x[:, 0])]

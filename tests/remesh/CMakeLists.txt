@@ -8,6 +8,7 @@ add_executable(remesh_tests
   test_cut_parity.cpp
   test_tear.cpp
   test_strokes.cpp
+  test_cut_quality.cpp
   test_heat.cpp)
 target_include_directories(remesh_tests PRIVATE ${TC_EIGEN_DIR})
 target_link_libraries(remesh_tests PRIVATE tearcloth_static GTest::gtest GTest::gtest_main)

@@ -54,16 +54,22 @@ TEST(CutSimulation, WorldCutOfADeformedCurtainKeepsMassPinsAndShape) {
     expect_valid_mesh(after, total_area(before.rest, before.faces), "world cut");
 
     // old vertices keep their index and state, or (a node snapped onto the
-    // knife, snap_nodes.h) now lie on the knife plane; every vertex lies on
-    // the old surface
-    int moved = 0;
+    // knife, snap_nodes.h) now lie on the knife plane, or (a node moved to
+    // mend a thin face, smooth_nodes.h) moved less than an edge; every vertex
+    // lies on the old surface (below)
+    int slid = 0, smoothed = 0;
+    const float cell = 1.0f / 20.0f;
     for (uint32_t i = 0; i < V0; ++i) {
         if (after.x[i].x == before.x[i].x && after.v[i].y == before.v[i].y) continue;
-        ++moved;
-        EXPECT_NEAR(after.x[i].x, 0.45f, 1e-5f) << "vertex " << i << " moved off the knife";
-        EXPECT_LT(tc::length(after.x[i] - before.x[i]), tc::kSlideSnap * 0.08f) << "vertex " << i << " slid past the snap";
+        if (std::fabs(after.x[i].x - 0.45f) <= 1e-5f) {
+            ++slid;
+            EXPECT_LT(tc::length(after.x[i] - before.x[i]), tc::kSlideSnap * 0.08f) << "vertex " << i << " slid past the snap";
+        } else {
+            ++smoothed;
+            EXPECT_LT(tc::length(after.rest[i] - before.rest[i]), cell) << "vertex " << i << " moved out of its star";
+        }
     }
-    std::printf("%d old vertices slid onto the knife\n", moved);
+    std::printf("%d old vertices slid onto the knife, %d moved beside it\n", slid, smoothed);
     double worst = 0;
     for (size_t i = 0; i < after.x.size(); ++i) worst = std::max(worst, distance_to_surface(before, after.x[i]));
     EXPECT_LT(worst, 1e-5) << "new vertices must not pop off the surface";

@@ -13,39 +13,6 @@ using namespace tct;
 
 namespace {
 
-// The path split into n strokes at evenly spread arc lengths, or at random
-// ones: each stroke is the part of the path between two split points (its
-// corners included) and starts exactly where the last one ended.
-std::vector<std::vector<vec3>> split_path(const std::vector<vec3>& path, uint32_t n, std::mt19937* rng = nullptr) {
-    std::vector<double> s(path.size(), 0.0);
-    for (size_t i = 1; i < path.size(); ++i) s[i] = s[i - 1] + tc::length(path[i] - path[i - 1]);
-    std::vector<double> u(n + 1);
-    for (uint32_t i = 0; i <= n; ++i) u[i] = s.back() * i / n;
-    if (rng) {
-        std::uniform_real_distribution<double> d(0.0, s.back());
-        for (uint32_t i = 1; i < n; ++i) u[i] = d(*rng);
-        std::sort(u.begin(), u.end());
-    }
-    auto at = [&](double t) {
-        size_t seg = 0;
-        while (seg + 2 < path.size() && t > s[seg + 1]) ++seg;
-        const double w = (t - s[seg]) / std::max(1e-12, s[seg + 1] - s[seg]);
-        return path[seg] + (path[seg + 1] - path[seg]) * float(w);
-    };
-    std::vector<std::vector<vec3>> strokes;
-    vec3 start = path.front();
-    for (uint32_t i = 1; i <= n; ++i) {
-        std::vector<vec3> st{start};
-        for (size_t k = 1; k + 1 < path.size(); ++k)
-            if (s[k] > u[i - 1] && s[k] < u[i]) st.push_back(path[k]);
-        const vec3 end = i == n ? path.back() : at(u[i]);
-        st.push_back(end);
-        strokes.push_back(st);
-        start = end;
-    }
-    return strokes;
-}
-
 // Cuts the strokes one by one in rest space, checking the invariants as it goes.
 void cut_in_strokes(tc::Cloth& c, const std::vector<std::vector<vec3>>& strokes, double area0,
                     const std::string& where) {
