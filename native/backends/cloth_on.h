@@ -233,8 +233,8 @@ public:
             CutResult r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
             if (from >= 0) tips_.consume(from);  // run on, or stuck: either way this tip is done
             if (r.faces_cut == 0) continue;
-            // no crumbs: a tear that would leave a piece of a few faces is not made
-            if (smallest_new_piece(ex_, r.state, st_.vertex_count, face_area_) < kMinTornPieceFaces * 256u) {
+            // no crumbs and no face creation would refuse: such a tear is not made
+            if (r.degenerate || smallest_new_piece(ex_, r.state, st_.vertex_count, face_area_) < kMinTornPieceFaces * 256u) {
                 if (from < 0) refused_start_ = knife.given.front();
                 continue;
             }
@@ -341,6 +341,10 @@ public:
         }
         const uint32_t pair = tips_.free_pair();
         CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.pair_slots(pair));
+        if (r.degenerate)
+            fail(TC_ERROR_DEGENERATE_TRIANGLE,
+                 "the cut would leave a triangle of (near) zero rest area, where the knife folds back on itself "
+                 "inside a face or meets the cloth twice at one material point; nothing was cut");
         if (r.faces_cut == 0) {
             // off the cloth, or back along the crack: the crack ends here;
             // a stroke from no tip is held for the next one

@@ -113,8 +113,7 @@ public:
         k.a.insert(k.a.begin(), held_.a.begin(), held_.a.end() - 1);
         k.b.insert(k.b.begin(), held_.b.begin(), held_.b.end() - 1);
         k.given.insert(k.given.begin(), held_.given.begin(), held_.given.end() - 1);
-        held_live_ = false;
-    }
+    }  // the held stroke stays until the cut commits (drop_held), so a failed cut changes nothing
     void drop_held() { held_live_ = false; }
 
 private:

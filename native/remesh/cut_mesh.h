@@ -28,6 +28,9 @@ namespace tc {
 
 struct CutResult {
     uint32_t faces_cut = 0;
+    // true if even the paper's way (no slides, no flips) would leave a face
+    // of (near) zero rest area: the cut must not be made (state stays empty)
+    bool degenerate = false;
     ClothState state;
 };
 
@@ -166,8 +169,13 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     // Should a face of (near) zero rest area, which creation would refuse,
     // come of slides or flips (seen once, where an earlier face was already
     // that thin), the cut is made again the paper's way: no slides, no flips.
-    if (slide && has_degenerate_face(ex, out.face_count, out.faces.data(), out.rest.data()))
-        return cut_mesh(ex, st, knife, rest_space, cp, sp, tm, tips_out, false);
+    // If that still would, the cut is refused.
+    if (has_degenerate_face(ex, out.face_count, out.faces.data(), out.rest.data())) {
+        if (slide) return cut_mesh(ex, st, knife, rest_space, cp, sp, tm, tips_out, false);
+        res.faces_cut = faces_cut;
+        res.degenerate = true;
+        return res;
+    }
     out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
     if (slide) smooth_nodes(ex, out, V, moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
     out.con = build_constraints(ex, out, sp);
