@@ -486,6 +486,7 @@ class Error(RuntimeError):
     TC_STATUS_CONST(ERROR_DIVERGED);
     TC_STATUS_CONST(ERROR_DEVICE);
     TC_STATUS_CONST(ERROR_INTERNAL);
+    TC_STATUS_CONST(ERROR_BUDGET);
 #undef TC_STATUS_CONST
 
     // Test hook: calls tc_cloth_step on an arbitrary handle value, to check

@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 2
+#define TC_VERSION_MINOR 3
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -76,7 +76,9 @@ enum tc_status_values {
     TC_ERROR_OUT_OF_MEMORY = 12,      /* host or device memory ran out; nothing was changed */
     TC_ERROR_DIVERGED = 13,           /* the step blew up; the state was rolled back to before it */
     TC_ERROR_DEVICE = 14,             /* the GPU runtime reported an error */
-    TC_ERROR_INTERNAL = 15            /* a bug: please report it with tc_last_error() */
+    TC_ERROR_INTERNAL = 15,           /* a bug: please report it with tc_last_error() */
+    TC_ERROR_BUDGET = 16              /* since 1.3: a cut would give the cloth more faces than its
+                                         desc's max_faces; nothing was changed */
 };
 
 /* --------------------------------------------------------------- backends */
@@ -156,6 +158,12 @@ typedef struct tc_cloth_desc {
     float tear_speed;          /* how fast a crack runs (m/s): a loaded crack tip moves on by
                                   one mean edge length a step while tear_speed * dt, summed
                                   over steps, allows; > 0; default 3 */
+    /* --- since 1.3: bounded growth */
+    uint32_t max_faces;        /* the most faces the cloth may ever have: a cut that would
+                                  make more is refused with TC_ERROR_BUDGET and changes
+                                  nothing; a tear or melt that would is not made (the step
+                                  goes on without it). 0 = four times the faces it was
+                                  created with, and at least that many plus 16384 (default) */
 } tc_cloth_desc;
 
 /* The size of tc_cloth_desc in version 1.0, the smallest struct_size accepted. */

@@ -120,6 +120,7 @@ TC_API const char* tc_status_string(tc_status s) {
         case TC_ERROR_DIVERGED: return "TC_ERROR_DIVERGED";
         case TC_ERROR_DEVICE: return "TC_ERROR_DEVICE";
         case TC_ERROR_INTERNAL: return "TC_ERROR_INTERNAL";
+        case TC_ERROR_BUDGET: return "TC_ERROR_BUDGET";
         default: return "TC_ERROR_UNKNOWN_STATUS";
     }
 }

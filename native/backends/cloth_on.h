@@ -114,7 +114,9 @@ class ClothOn final : public Cloth {
 public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
         : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)),
-          edge_(mean_edge_length(m)), face_area_(mean_face_area(m)), fresh_limit_(st_.vertex_count) {
+          edge_(mean_edge_length(m)), face_area_(mean_face_area(m)), fresh_limit_(st_.vertex_count),
+          created_faces_(uint32_t(m.faces.size() / 3)) {
+        cp_.max_faces = face_budget(cp, created_faces_);
         tips_.init(ex.memory());
     }
 
@@ -129,7 +131,10 @@ public:
         ++version_;
     }
     const SolverParams& params() const override { return sp_; }
-    void set_cut_params(const CutParams& p) override { cp_ = p; }
+    void set_cut_params(const CutParams& p) override {
+        cp_ = p;
+        cp_.max_faces = face_budget(p, created_faces_);
+    }
 
     // A frame: its substeps run as one kernel where the backend has one for
     // a cloth of this size (pd_frame_persistent), else as one recorded
@@ -157,6 +162,22 @@ public:
         if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt);
     }
 
+    // A melt, unless it would pass the face budget (then the hot part stays
+    // until it fits: false).
+    bool melt_within_budget() {
+        try {
+            ClothState out = melt(ex_, st_, sp_, cp_);  // with new constraints for the shrink too
+            st_ = std::move(out);
+        } catch (const Error& e) {
+            if (e.status() != TC_ERROR_BUDGET) throw;
+            return false;
+        }
+        ++melts_;
+        tips_.clear();  // vertex ids shifted
+        fresh_limit_ = fresh_limit_ < st_.vertex_count ? fresh_limit_ : st_.vertex_count;
+        return true;
+    }
+
     // Diffusion and cooling, then shrinking, then what that leaves to do
     // (heat_pending: one host sync): a melt, or new rest frames.
     void heat(float dt) {
@@ -164,12 +185,8 @@ public:
         heat_diffusion(ex_, st_, heat_, HeatSourcesView{heat_sources_.data(), uint32_t(heat_source_count_)}, sp_, dt);
         heat_shrink(ex_, st_, sp_);
         const uint32_t due = heat_pending(ex_, st_, heat_flags_, sp_);
-        if (due == kHeatMelt) {
-            ClothState out = melt(ex_, st_, sp_, cp_);  // with new constraints for the shrink too
-            st_ = std::move(out);
-            ++melts_;
-            tips_.clear();  // vertex ids shifted
-            fresh_limit_ = fresh_limit_ < st_.vertex_count ? fresh_limit_ : st_.vertex_count;
+        if (due == kHeatMelt && !melt_within_budget()) {
+            st_.con = build_constraints(ex_, st_, sp_);  // the shrink's new frames, without the melt
         } else if (due == kHeatNewFrames) {
             st_.con = build_constraints(ex_, st_, sp_);
         }
@@ -230,7 +247,13 @@ public:
                 break;
             if (from < 0 && same_point(knife.given.front(), refused_start_)) break;  // refused before
             const uint32_t pair = tips_.free_pair();
-            CutResult r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
+            CutResult r;
+            try {
+                r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
+            } catch (const Error& e) {
+                if (e.status() != TC_ERROR_BUDGET) throw;
+                break;  // the cloth has all the faces it may have: no more tears
+            }
             if (from >= 0) tips_.consume(from);  // run on, or stuck: either way this tip is done
             if (r.faces_cut == 0) continue;
             // no crumbs and no face creation would refuse: such a tear is not made
@@ -487,6 +510,7 @@ private:
     float edge_;                 // mean rest edge length at creation: a crack's step
     float face_area_;            // mean rest face area at creation: a crumb's measure
     uint32_t fresh_limit_;       // vertices below it were not made by cuts or tears
+    uint32_t created_faces_;     // the face count at creation (the default face budget's base)
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
     vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused
 };

@@ -59,7 +59,17 @@ struct SolverParams {
 struct CutParams {
     float snap = 0.1f;
     float face_margin = 0.1f;
+    // The most faces the cloth may have (0: four times its faces at creation,
+    // and at least those plus 16384; see face_budget).
+    uint32_t max_faces = 0;
 };
+
+// The face budget a cloth created with `created_faces` faces has.
+inline uint32_t face_budget(const CutParams& cp, uint32_t created_faces) {
+    if (cp.max_faces) return cp.max_faces;
+    const uint64_t b = created_faces * 4ull > created_faces + 16384ull ? created_faces * 4ull : created_faces + 16384ull;
+    return b > 0xfffffff0ull ? 0xfffffff0u : uint32_t(b);
+}
 
 constexpr uint32_t kMaxSpheres = 64;
 

@@ -140,7 +140,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     }
 
     const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped);
+    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped, cp.max_faces ? cp.max_faces : kNone);
     ex.stamp(3);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
     ex.stamp(4);

@@ -8,7 +8,10 @@
 // parent's order.
 #pragma once
 
+#include <string>
+
 #include "core/cloth_state.h"
+#include "core/error.h"
 #include "exec/atomics.h"
 #include "remesh/face_split.h"
 
@@ -38,10 +41,11 @@ struct RefineTotals {
 // cut's snapped nodes, see snap_nodes.h). tips_out (optional, 2 entries in
 // the backend's memory): the refined vertex of the face CutPoint where the
 // knife starts and where it ends (the lowest where several faces hold one,
-// kNone where none does).
+// kNone where none does). max_faces: the budget; a refinement past it
+// throws TC_ERROR_BUDGET before anything is allocated.
 template <class Ex>
 RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_t* tips_out = nullptr,
-                        const VertexAttributes* attrs = nullptr) {
+                        const VertexAttributes* attrs = nullptr, uint32_t max_faces = kNone) {
     const VertexAttributes& va = attrs ? *attrs : st;
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
@@ -72,6 +76,9 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
     ex.for_each(1, [=] TC_HD(uint32_t) { *tot = RefineTotals{ecp_i[E], fcp_i[F], sub_i[F]}; });
     const RefineTotals t = ex.read(tot);
     const uint32_t n_ecp = t.ecp, n_fcp = t.fcp, n_sub = t.sub;
+    if (n_sub > max_faces)
+        fail(TC_ERROR_BUDGET, "the cut would give the cloth " + std::to_string(n_sub) + " faces, past its max_faces (" +
+                                  std::to_string(max_faces) + "); nothing was changed");
     ex.stamp(10);  // counts and scans done (phase timing, see cut_mesh)
 
     RefinedMesh r;

@@ -295,3 +295,52 @@ TEST_CASE("tc_cloth_cut_rest cuts the rest shape wherever the cloth has gone", "
     CHECK(piece_count(c) == 2u);
     CHECK(vertex_count(c) > before.vertices);
 }
+
+TEST_CASE("a cut past max_faces is refused with TC_ERROR_BUDGET and changes nothing", "[cut][budget]") {
+    Context ctx;
+    tc_cloth_desc d = no_gravity_desc();
+    const float across[6] = {-0.8f, 0.03f, 0.0f, 0.8f, 0.03f, 0.0f};
+    uint32_t faces = kUntouched;
+    SECTION("a budget a few faces above the cloth's") {
+        d.max_faces = 8 * 8 * 2 + 4;  // the cut makes at least 8 more
+        tc_cloth* c = make_grid(ctx, centred_grid(), &d);
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut(c, across, 2, kBlade, &faces), TC_ERROR_BUDGET);
+        CHECK(piece_count(c) == 1u);
+        // a knife that fits still cuts: a short slit through one cell
+        const float slit[6] = {-0.01f, 0.03f, 0.0f, 0.01f, 0.03f, 0.0f};
+        const tc_status s = tc_cloth_cut(c, slit, 2, kBlade, &faces);
+        CHECK((s == TC_OK || s == TC_ERROR_BUDGET));
+        uint32_t nv = 0, ni = 0;
+        TC_REQUIRE_OK(tc_cloth_counts(c, &nv, &ni));
+        CHECK(ni / 3 <= d.max_faces);
+    }
+    SECTION("the default budget lets the cut through") {
+        tc_cloth* c = make_grid(ctx, centred_grid(), &d);
+        TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, kBlade, &faces));
+        CHECK(piece_count(c) == 2u);
+    }
+}
+
+TEST_CASE("tearing stops at max_faces", "[tear][budget]") {
+    // a runaway pull: a far-moved pin with many tears a step allowed
+    Context ctx;
+    tc_cloth_desc d = cloth_desc();
+    d.tear_strain = 1.12f;
+    d.tear_per_step = 56;
+    d.max_faces = 124;  // the grid has 112; unbounded, this pull makes 138 in 30 steps
+    tc_grid_desc g = grid_desc(14, 4);
+    tc_cloth* c = make_grid(ctx, g, &d);
+    const float far[3] = {1.4f, 0.485f, -0.085f};
+    TC_REQUIRE_OK(tc_cloth_pin(c, 51, far));
+    for (int i = 0; i < 30; ++i) {
+        const tc_status s = tc_cloth_step(c, 1.0f / 60.0f);
+        CHECK((s == TC_OK || s == TC_ERROR_DIVERGED));
+        uint32_t nv = 0, ni = 0;
+        TC_REQUIRE_OK(tc_cloth_counts(c, &nv, &ni));
+        REQUIRE(ni / 3 <= 124u);
+        CHECK(all_finite(positions(c)));
+    }
+    uint32_t nv = 0, ni = 0;
+    TC_REQUIRE_OK(tc_cloth_counts(c, &nv, &ni));
+    CHECK(ni / 3 > 112u);  // it tore, up to the budget
+}

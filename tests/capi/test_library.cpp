@@ -32,8 +32,9 @@ TEST_CASE("tc_status_string names every status distinctly", "[library]") {
                              TC_ERROR_OUT_OF_MEMORY,
                              TC_ERROR_DIVERGED,
                              TC_ERROR_DEVICE,
-                             TC_ERROR_INTERNAL};
-    STATIC_REQUIRE(sizeof(all) / sizeof(all[0]) == 16);
+                             TC_ERROR_INTERNAL,
+                             TC_ERROR_BUDGET};
+    STATIC_REQUIRE(sizeof(all) / sizeof(all[0]) == 17);
     std::set<std::string> seen;
     for (tc_status s : all) {
         const char* n = tc_status_string(s);
@@ -43,10 +44,10 @@ TEST_CASE("tc_status_string names every status distinctly", "[library]") {
         CHECK(seen.insert(n).second);  // distinct
         CHECK(std::string(tc_status_string(s)) == n);  // stable
     }
-    CHECK(seen.size() == 16);
+    CHECK(seen.size() == 17);
 
     SECTION("an unknown value gets a non-empty string that names no known status") {
-        for (tc_status s : {tc_status(-1), tc_status(16), tc_status(99), std::numeric_limits<tc_status>::min(),
+        for (tc_status s : {tc_status(-1), tc_status(17), tc_status(99), std::numeric_limits<tc_status>::min(),
                             std::numeric_limits<tc_status>::max()}) {
             INFO("status " << s);
             const char* n = tc_status_string(s);
