@@ -315,7 +315,11 @@ TC_API tc_status tc_cloth_cut_rest(tc_cloth* cloth, const float* points_xyz, uin
  * device coordinates [-1, 1]; view_proj is the camera's column-major 4x4
  * view-projection matrix (OpenGL convention, clip z in [-w, w]). The cutting
  * surface is spanned by the camera rays through the points, between the near
- * and far planes. */
+ * and far planes. Reversed-Z matrices work too (depth 1 at the near plane),
+ * and so do infinite far planes: the rays then reach 10^4 near-plane
+ * distances (a near plane of 0.1 m cuts to 1 km). A matrix that is singular,
+ * or under which a ray has no point in front of the camera, is refused with
+ * TC_ERROR_INVALID_ARGUMENT. */
 TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
                                      const float* points_ndc, uint32_t point_count,
                                      uint32_t* out_faces_cut_or_null);

@@ -64,7 +64,9 @@ TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
         for (uint32_t i = 0; i < point_count; ++i) p[i] = vec2{points_ndc[2 * i], points_ndc[2 * i + 1]};
         tc::Knife k;
         if (!tc::knife_from_screen(view_proj, p.data(), point_count, k))
-            return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_cut_screen: view_proj is singular");
+            return error(TC_ERROR_INVALID_ARGUMENT,
+                         "tc_cloth_cut_screen: view_proj is singular, or a point's camera ray has no point in front "
+                         "of the camera");
         const uint32_t n = co->impl->cut(k, false);
         if (out_faces_cut_or_null) *out_faces_cut_or_null = n;
         return TC_OK;

@@ -86,11 +86,17 @@ bool invert4(const float m[16], double inv[16]) {
     return true;
 }
 
-bool unproject(const double inv[16], double x, double y, double z, vec3& out) {
+// The homogeneous point of NDC (x, y, z): its w is positive in front of the
+// camera (for any projection whose clip w grows with the distance ahead).
+void unproject_h(const double inv[16], double x, double y, double z, double r[4]) {
     const double c[4] = {x, y, z, 1.0};
-    double r[4];
     for (int row = 0; row < 4; ++row)
         r[row] = inv[row] * c[0] + inv[4 + row] * c[1] + inv[8 + row] * c[2] + inv[12 + row] * c[3];
+}
+
+bool unproject(const double inv[16], double x, double y, double z, vec3& out) {
+    double r[4];
+    unproject_h(inv, x, y, z, r);
     if (!(std::fabs(r[3]) > 1e-30)) return false;
     out = vec3{float(r[0] / r[3]), float(r[1] / r[3]), float(r[2] / r[3])};
     return is_finite(out);
@@ -102,8 +108,21 @@ bool knife_from_screen(const float view_proj[16], const vec2* pts, uint32_t coun
     if (!invert4(view_proj, inv)) return false;
     Knife k;
     for (uint32_t i = 0; i < count; ++i) {
+        // The ray's near end is the depth end with the larger w (z = -1 for a
+        // usual matrix, 1 for a reversed-Z one). A far end at or past infinity
+        // (an infinite far plane: w = 0 there) is brought in to where w is
+        // kFarW of the near end's: kFarW^-1 times the near distance away.
+        constexpr double kFarW = 1e-4;
+        double h0[4], h1[4];
+        unproject_h(inv, pts[i].x, pts[i].y, -1.0, h0);
+        unproject_h(inv, pts[i].x, pts[i].y, 1.0, h1);
+        const bool near_first = h0[3] >= h1[3];
+        const double zn = near_first ? -1.0 : 1.0, wn = near_first ? h0[3] : h1[3], wf = near_first ? h1[3] : h0[3];
+        if (!(wn > 0.0)) return false;  // the ray has no point in front of the camera
+        double zf = -zn;
+        if (!(wf > kFarW * wn)) zf = zn + (zf - zn) * ((1.0 - kFarW) * wn / (wn - wf));
         vec3 n, f;
-        if (!unproject(inv, pts[i].x, pts[i].y, -1.0, n) || !unproject(inv, pts[i].x, pts[i].y, 1.0, f)) return false;
+        if (!unproject(inv, pts[i].x, pts[i].y, zn, n) || !unproject(inv, pts[i].x, pts[i].y, zf, f)) return false;
         k.a.push_back(n);
         k.b.push_back(f);
         k.given.push_back(vec3{pts[i].x, pts[i].y, 0.0f});

@@ -43,8 +43,10 @@ inline bool same_point(vec3 p, vec3 q) {
 Knife without_repeats(const Knife& k);
 
 // view_proj: column-major 4x4; points_ndc: #P (x, y) pairs. The ribbon joins the
-// near-plane and far-plane points of each camera ray. Returns false when the
-// matrix is singular.
+// near-plane and far-plane points of each camera ray (NDC depth -1 and 1, in
+// either order: reversed-Z works); with an infinite far plane, the far end is
+// 10^4 near-plane distances away. Returns false when the matrix is singular or
+// a ray has no point in front of the camera.
 bool knife_from_screen(const float view_proj[16], const vec2* points_ndc, uint32_t count, Knife& out);
 
 // Segments whose crossings with a face put a CutPoint inside it: the knife's

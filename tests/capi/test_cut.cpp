@@ -1,6 +1,11 @@
 // test_cut.cpp - the cutting API's argument checks, knives that miss, the
 // piece queries of an uncut cloth, and (once cutting lands) the result of a
-// cut straight across.
+// cut straight across, screen cuts under every kind of perspective, the face
+// budget.
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 #include "capi_test_util.h"
 
 using namespace tct;
@@ -343,4 +348,80 @@ TEST_CASE("tearing stops at max_faces", "[tear][budget]") {
     uint32_t nv = 0, ni = 0;
     TC_REQUIRE_OK(tc_cloth_counts(c, &nv, &ni));
     CHECK(ni / 3 > 112u);  // it tore, up to the budget
+}
+
+namespace {
+
+// Column-major view-projections of a camera at (0, 0, 2) looking down -z at
+// the centred grid, 60 degree field of view, square aspect.
+enum class Depth { finite, infinite, reversed_infinite };
+std::array<float, 16> camera_view_proj(Depth depth) {
+    const float f = 1.0f / std::tan(0.5f * 1.0471976f), n = 0.1f, far = 10.0f;
+    // projection rows (OpenGL convention: clip w = -z_eye)
+    float p[4][4] = {{f, 0, 0, 0}, {0, f, 0, 0}, {0, 0, 0, 0}, {0, 0, -1, 0}};
+    if (depth == Depth::finite) {
+        p[2][2] = -(far + n) / (far - n);
+        p[2][3] = -2 * far * n / (far - n);
+    } else if (depth == Depth::infinite) {
+        p[2][2] = -1;
+        p[2][3] = -2 * n;
+    } else {
+        p[2][3] = n;  // depth n / distance: 1 at the near plane, 0 at infinity
+    }
+    // view: translate by (0, 0, -2); view_proj = p * view
+    std::array<float, 16> m{};
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c) m[4 * c + r] = p[r][c] + (c == 3 ? -2.0f * p[r][2] : 0.0f);
+    return m;
+}
+
+std::array<float, 2> to_ndc(const std::array<float, 16>& m, float x, float y, float z) {
+    const float cx = m[0] * x + m[4] * y + m[8] * z + m[12], cy = m[1] * x + m[5] * y + m[9] * z + m[13],
+                cw = m[3] * x + m[7] * y + m[11] * z + m[15];
+    return {cx / cw, cy / cw};
+}
+
+}  // namespace
+
+TEST_CASE("tc_cloth_cut_screen takes finite, infinite and reversed-Z perspective matrices alike", "[cut][screen]") {
+    Context ctx;
+    const tc_cloth_desc still = no_gravity_desc();
+    std::vector<double> areas[3];
+    int k = 0;
+    for (Depth depth : {Depth::finite, Depth::infinite, Depth::reversed_infinite}) {
+        INFO("depth mode " << k);
+        tc_cloth* c = make_grid(ctx, centred_grid(), &still);
+        const std::array<float, 16> m = camera_view_proj(depth);
+        const std::array<float, 2> a = to_ndc(m, -0.8f, 0.03f, 0.0f), b = to_ndc(m, 0.8f, 0.03f, 0.0f);
+        const float ndc[4] = {a[0], a[1], b[0], b[1]};
+        uint32_t faces = 0;
+        TC_REQUIRE_OK(tc_cloth_cut_screen(c, m.data(), ndc, 2, &faces));
+        CHECK(faces >= 8u);
+        REQUIRE(piece_count(c) == 2u);
+        CHECK(all_finite(positions(c)));
+        // the pieces' rest areas: 0.47 above the line y = 0.03, 0.53 below
+        const std::vector<uint32_t> ids = piece_ids(c), idx = indices(c);
+        const std::vector<float> r = rest_positions(c);
+        areas[k] = {0.0, 0.0};
+        for (size_t f = 0; f + 2 < idx.size(); f += 3) {
+            const V3 p0 = at(r, idx[f]);
+            areas[k][ids[idx[f]]] += 0.5 * length(cross(at(r, idx[f + 1]) - p0, at(r, idx[f + 2]) - p0));
+        }
+        std::sort(areas[k].begin(), areas[k].end());
+        CHECK(std::fabs(areas[k][0] - 0.47) < 0.01);
+        CHECK(std::fabs(areas[k][1] - 0.53) < 0.01);
+        ++k;
+    }
+    CHECK(std::fabs(areas[1][0] - areas[0][0]) < 1e-4);
+    CHECK(std::fabs(areas[2][0] - areas[0][0]) < 1e-4);
+}
+
+TEST_CASE("tc_cloth_cut_screen refuses a matrix under which no ray is in front of the camera", "[cut][screen]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, centred_grid());
+    const float behind[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, -1};  // w = -1 everywhere
+    const float pts[4] = {-0.9f, 0.03f, 0.9f, 0.03f};
+    uint32_t faces = kUntouched;
+    TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, behind, pts, 2, &faces), TC_ERROR_INVALID_ARGUMENT);
+    CHECK(faces == kUntouched);
 }
