@@ -10,6 +10,7 @@ set(TC_CUDA_ARCHITECTURES "75-real;86-real;89-real;90" CACHE STRING "CUDA archit
 option(TC_BUILD_TESTS "Build the test suites" ON)
 option(TC_BUILD_PYTHON "Build the Python module" ON)
 option(TC_BUILD_SAMPLES "Build the sample host and the benchmark" ON)
+set(TC_SANITIZE "" CACHE STRING "Sanitizers for every C and C++ target, e.g. address,undefined (CPU-only builds: see scripts/run_sanitized_tests.sh)")
 set(TC_DEPS_DIR "" CACHE PATH "Optional folder with header-only dependencies (eigen3/, catch2/, stb/, tiny_obj_loader.h) and googletest/ sources")
 
 set(CMAKE_CXX_STANDARD 17)
@@ -21,6 +22,14 @@ set(CMAKE_CUDA_VISIBILITY_PRESET hidden)
 set(CMAKE_VISIBILITY_INLINES_HIDDEN ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+
+if(TC_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "TC_SANITIZE needs GCC or Clang")
+  endif()
+  add_compile_options("$<$<COMPILE_LANGUAGE:C,CXX>:-fsanitize=${TC_SANITIZE};-fno-omit-frame-pointer;-fno-sanitize-recover=all>")
+  add_link_options("-fsanitize=${TC_SANITIZE}")
 endif()
 
 set(TC_HAVE_CUDA OFF)
