@@ -16,6 +16,7 @@
 #include "heat/melt.h"
 #include "remesh/crack_tips.h"
 #include "remesh/cut_mesh.h"
+#include "remesh/knife_bounds.h"
 #include "solver/build_constraints.h"
 #include "solver/pd_step.h"
 #include "solver/vertex_normals.h"
@@ -85,6 +86,20 @@ inline float mean_edge_length(const HostMesh& m) {
     return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size()));
 }
 
+// A blade longer than this many rest diagonals of the cloth is trimmed to
+// the cloth before its crossings (knife_bounds.h).
+constexpr float kLongBlade = 64.0f;
+
+inline float bounds_diagonal(const std::vector<vec3>& p) {
+    if (p.empty()) return 0.0f;
+    vec3 lo = p[0], hi = p[0];
+    for (const vec3& q : p) {
+        lo = vec3{fminf(lo.x, q.x), fminf(lo.y, q.y), fminf(lo.z, q.z)};
+        hi = vec3{fmaxf(hi.x, q.x), fmaxf(hi.y, q.y), fmaxf(hi.z, q.z)};
+    }
+    return length(hi - lo);
+}
+
 // A tear never cuts off a piece of less rest area than this many of the
 // cloth's mean faces (as created).
 constexpr uint32_t kMinTornPieceFaces = 12;
@@ -115,7 +130,7 @@ public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
         : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)),
           edge_(mean_edge_length(m)), face_area_(mean_face_area(m)), fresh_limit_(st_.vertex_count),
-          created_faces_(uint32_t(m.faces.size() / 3)) {
+          created_faces_(uint32_t(m.faces.size() / 3)), rest_diagonal_(bounds_diagonal(m.positions)) {
         cp_.max_faces = face_budget(cp, created_faces_);
         tips_.init(ex.memory());
     }
@@ -333,6 +348,11 @@ public:
         if (knife.size() < 2) return 0;
         for (vec3& q : knife.a) q = q - anchor_;
         for (vec3& q : knife.b) q = q - anchor_;
+        // a blade far longer than the cloth is trimmed to it (knife_bounds.h)
+        if (!knife.screen && knife_lines_parallel(knife) &&
+            !(length((knife.b[0] - knife.a[0]) * 0.5f) <= kLongBlade * rest_diagonal_) &&  // (overflow: long)
+            !clip_knife_to_box(knife, bounding_box(ex_, st_.vertex_count, rest_space ? st_.rest.data() : st_.x.data())))
+            return 0;  // no part of it comes near the cloth
         const TipSpace space = knife.screen ? TipSpace::screen : rest_space ? TipSpace::rest : TipSpace::world;
         const uint32_t n = knife.size();
         vec3 first = knife.given.empty() ? vec3{0, 0, 0} : knife.given.front();
@@ -511,6 +531,7 @@ private:
     float face_area_;            // mean rest face area at creation: a crumb's measure
     uint32_t fresh_limit_;       // vertices below it were not made by cuts or tears
     uint32_t created_faces_;     // the face count at creation (the default face budget's base)
+    float rest_diagonal_;        // the rest shape's bounding-box diagonal at creation
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
     vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused
 };

@@ -1,7 +1,12 @@
-// knife.cpp - building the cutting ribbon from a blade or a screen-space drag.
+// knife.cpp - building the cutting ribbon from a blade or a screen-space drag,
+// and trimming it to the cloth (knife_bounds.h).
 #include "remesh/knife.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
+
+#include "remesh/knife_bounds.h"
 
 namespace tc {
 
@@ -22,8 +27,13 @@ Knife without_repeats(const Knife& k) {
     out.a.clear();
     out.b.clear();
     std::vector<vec3> given;
+    // a pair repeats the one before if its middle and its half-blade do (the
+    // ends alone would not tell two points apart on a blade of 1e12)
+    auto mid = [](vec3 a, vec3 b) { return a * 0.5f + b * 0.5f; };
+    auto half = [](vec3 a, vec3 b) { return b * 0.5f - a * 0.5f; };
     for (uint32_t j = 0; j < k.size(); ++j) {
-        if (!out.a.empty() && same_point(out.a.back(), k.a[j]) && same_point(out.b.back(), k.b[j])) {
+        if (!out.a.empty() && same_point(mid(out.a.back(), out.b.back()), mid(k.a[j], k.b[j])) &&
+            same_point(half(out.a.back(), out.b.back()), half(k.a[j], k.b[j]))) {
             // a repeat: dropped, but the knife's last pair replaces the one
             // it repeats (unless that is the first: then it is a point)
             if (j + 1 < k.size() || out.a.size() == 1) continue;
@@ -163,6 +173,56 @@ InnerSegments knife_inner_segments(const Knife& k) {
         s.q.push_back(k.b[j + 1]);
     }
     return s;
+}
+
+bool knife_lines_parallel(const Knife& k) {
+    if (k.size() == 0) return false;
+    // halves, and their components compared one by one: a blade near FLT_MAX
+    // must not overflow on the way
+    const vec3 h0 = k.b[0] * 0.5f - k.a[0] * 0.5f;
+    const float tol = 1e-5f * fmaxf(fabsf(h0.x), fmaxf(fabsf(h0.y), fabsf(h0.z)));
+    for (uint32_t j = 1; j < k.size(); ++j) {
+        const vec3 e = (k.b[j] * 0.5f - k.a[j] * 0.5f) - h0;
+        if (!(fabsf(e.x) <= tol && fabsf(e.y) <= tol && fabsf(e.z) <= tol)) return false;  // the same blade, to rounding
+    }
+    return true;
+}
+
+bool clip_knife_to_box(Knife& k, const Box& box) {
+    // In double, about each line's middle m_j = (a_j + b_j) / 2 (exact for a
+    // blade knife, however long the blade) along the unit blade direction u:
+    // the line spans s in [-L, L] and comes nearest the box's centre c at
+    // s_j = (c - m_j).u, so only s within R of [min s_j, max s_j] matters.
+    const double c[3] = {0.5 * (double(box.lo.x) + box.hi.x), 0.5 * (double(box.lo.y) + box.hi.y),
+                         0.5 * (double(box.lo.z) + box.hi.z)};
+    const double ex = double(box.hi.x) - box.lo.x, ey = double(box.hi.y) - box.lo.y, ez = double(box.hi.z) - box.lo.z;
+    const double R = 0.5 * std::sqrt(ex * ex + ey * ey + ez * ez) * 1.01 + 1e-6;
+    const double h[3] = {0.5 * (double(k.b[0].x) - k.a[0].x), 0.5 * (double(k.b[0].y) - k.a[0].y),
+                         0.5 * (double(k.b[0].z) - k.a[0].z)};
+    const double L = std::sqrt(h[0] * h[0] + h[1] * h[1] + h[2] * h[2]);
+    if (!(L > 0.0) || !std::isfinite(L)) return false;
+    const double u[3] = {h[0] / L, h[1] / L, h[2] / L};
+    std::vector<double> m(3 * k.size());
+    double lo = 1e300, hi = -1e300;
+    for (uint32_t j = 0; j < k.size(); ++j) {
+        m[3 * j] = 0.5 * (double(k.a[j].x) + k.b[j].x);
+        m[3 * j + 1] = 0.5 * (double(k.a[j].y) + k.b[j].y);
+        m[3 * j + 2] = 0.5 * (double(k.a[j].z) + k.b[j].z);
+        const double s = (c[0] - m[3 * j]) * u[0] + (c[1] - m[3 * j + 1]) * u[1] + (c[2] - m[3 * j + 2]) * u[2];
+        lo = std::min(lo, s - R);
+        hi = std::max(hi, s + R);
+    }
+    lo = std::max(lo, -L);
+    hi = std::min(hi, L);
+    if (!(lo < hi)) return false;
+    for (uint32_t j = 0; j < k.size(); ++j) {
+        auto at = [&](double s) {
+            return vec3{float(m[3 * j] + s * u[0]), float(m[3 * j + 1] + s * u[1]), float(m[3 * j + 2] + s * u[2])};
+        };
+        k.a[j] = at(lo);
+        k.b[j] = at(hi);
+    }
+    return true;
 }
 
 }  // namespace tc

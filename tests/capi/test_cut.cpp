@@ -425,3 +425,48 @@ TEST_CASE("tc_cloth_cut_screen refuses a matrix under which no ray is in front o
     TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut_screen(c, behind, pts, 2, &faces), TC_ERROR_INVALID_ARGUMENT);
     CHECK(faces == kUntouched);
 }
+
+TEST_CASE("a blade of any length in float range cuts through the cloth the same", "[cut][far]") {
+    // Long blades are trimmed to the cloth before the crossings (in double),
+    // so that their float ribbon does not lose every digit.
+    Context ctx;
+    const tc_cloth_desc still = no_gravity_desc();
+    const float across[6] = {0.12f, -0.8f, 0.0f, 0.12f, 0.8f, 0.0f};
+    std::vector<uint32_t> reference;
+    for (float depth : {0.1f, 1e6f, 1e12f, 1e19f, 1e38f, -3e38f}) {
+        INFO("blade depth " << depth);
+        tc_cloth* c = make_grid(ctx, centred_grid(), &still);
+        const float blade[3] = {0.0f, 0.0f, depth};
+        uint32_t faces = 0;
+        TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, blade, &faces));
+        CHECK(faces >= 8u);
+        CHECK(piece_count(c) == 2u);
+        CHECK(all_finite(positions(c)));
+        if (reference.empty())
+            reference = indices(c);
+        else
+            CHECK(indices(c) == reference);
+    }
+}
+
+TEST_CASE("a knife far away misses whatever its blade, and makes no NaN", "[cut][far]") {
+    Context ctx;
+    struct Case {
+        float x, depth;
+    };
+    for (Case k : {Case{3e38f, 1.4f}, Case{-2e38f, 2.0f}, Case{1e20f, 1e19f}, Case{5.0f, 1e38f}, Case{1e29f, 1e10f}}) {
+        INFO("knife at x = " << k.x << ", blade " << k.depth);
+        tc_cloth* c = make_grid(ctx, centred_grid());
+        const Snapshot before = snapshot(c);
+        const float pts[6] = {k.x, -0.8f, 0.0f, k.x, 0.8f, 0.0f};
+        const float blade[3] = {0.0f, 0.0f, k.depth};
+        uint32_t faces = kUntouched;
+        TC_REQUIRE_OK(tc_cloth_cut(c, pts, 2, blade, &faces));
+        CHECK(faces == 0u);
+        check_same(before, snapshot(c));
+        TC_REQUIRE_OK(tc_cloth_cut_rest(c, pts, 2, blade, &faces));
+        CHECK(faces == 0u);
+        TC_CHECK_OK(tc_cloth_step(c, 1.0f / 60.0f));
+        CHECK(all_finite(positions(c)));
+    }
+}
