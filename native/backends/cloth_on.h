@@ -86,6 +86,17 @@ inline float mean_edge_length(const HostMesh& m) {
     return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size()));
 }
 
+// A knife this many mean edges long may end its cracks on an edge (Knife::long_stroke).
+constexpr float kLongStrokeEdges = 4.0f;
+
+// The length of the knife's middle line.
+inline float polyline_length(const Knife& k) {
+    float s = 0.0f;
+    for (uint32_t j = 1; j < k.size(); ++j)
+        s += length((k.a[j] * 0.5f + k.b[j] * 0.5f) - (k.a[j - 1] * 0.5f + k.b[j - 1] * 0.5f));
+    return s;
+}
+
 // A blade longer than this many rest diagonals of the cloth is trimmed to
 // the cloth before its crossings (knife_bounds.h).
 constexpr float kLongBlade = 64.0f;
@@ -382,6 +393,7 @@ public:
             tips_.prepend_held(knife, space);
             first = knife.given.front();
         }
+        knife.long_stroke = !knife.screen && polyline_length(knife) >= kLongStrokeEdges * edge_;
         const uint32_t pair = tips_.free_pair();
         CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.pair_slots(pair));
         if (r.degenerate)

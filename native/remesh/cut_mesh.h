@@ -48,6 +48,7 @@ inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inn
     v.start_line = inner.start_line;
     v.end_line = inner.end_line;
     v.start_vertex = k.start_vertex;
+    v.long_stroke = k.long_stroke;
     v.end_vertex = k.end_vertex;
     const uint32_t n = k.size();
     if (n >= 2) {

@@ -24,6 +24,7 @@ struct SegmentsView {
     uint32_t count = 0;
     uint32_t start_line = kNone, end_line = kNone;
     uint32_t start_vertex = kNone, end_vertex = kNone;
+    bool long_stroke = false;  // Knife::long_stroke
     // At each of those vertices, the normal of the knife's surface there and
     // the way along the knife from the vertex: the vertex is a port of the
     // face the knife leaves it through (or reaches it from), and of no other.
@@ -113,9 +114,10 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
                 else if (need > 0.0f) hi = -1.0f;
             }
             // (at the end of a knife that goes on from a crack tip at its
-            // other end only: a fresh crack of one edge would not open)
-            const bool other_end_at_tip =
-                (tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone;
+            // other end, or runs several edges long: a fresh crack of one
+            // edge would not open)
+            const bool other_end_at_tip = segs.long_stroke ||
+                ((tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone);
             if (!(lo <= hi) && cps != 0u && other_end_at_tip) {
                 codes[f] = cps | (nodes << 4) | (tips << 2);  // the AtPort bits
                 bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;

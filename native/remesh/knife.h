@@ -24,6 +24,10 @@ struct Knife {
     // that goes on from a crack tip starts at the tip's vertex, which then
     // acts as a node the knife passes through, with no CutPoint of its own.
     uint32_t start_vertex = kNone, end_vertex = kNone;
+    // True if the knife runs several edges long across the cloth: a crack tip
+    // too near its face's sides may then end on the edge before it (a crack of
+    // a single edge would not open, so a short fresh stroke keeps its tips).
+    bool long_stroke = false;
     uint32_t size() const { return static_cast<uint32_t>(a.size()); }
 };
 
