@@ -42,6 +42,10 @@ TC_HD TC_INLINE bool knife_enters_corner(const vec3 P[3], uint32_t m, vec3 kn, v
     return dot(cross(e1, d), nf) >= -tol && dot(cross(d, e2), nf) >= -tol && dot(d, d) > 0.0f;
 }
 
+// A crack tip whose CutPoint would lie within this (barycentric) distance of
+// the one node port of its face ends at that node instead, where it may.
+constexpr float kTipNearPort = 0.25f;
+
 TC_HD TC_INLINE uint32_t popcount3(uint32_t m) { return (m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u); }
 
 template <class Ex>
@@ -71,7 +75,9 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
             }
         }
         const vec3 P[3] = {pos[n[0]], pos[n[1]], pos[n[2]]};
+        uint32_t forced = 0;  // the knife's own end vertices among the nodes
         for (uint32_t m = 0; m < 3; ++m) {
+            if (n[m] == segs.start_vertex || n[m] == segs.end_vertex) forced |= 1u << m;
             if ((n[m] == segs.start_vertex && knife_enters_corner(P, m, segs.start_normal, segs.start_way)) ||
                 (n[m] == segs.end_vertex && knife_enters_corner(P, m, segs.end_normal, segs.end_way)))
                 nodes |= 1u << m;
@@ -118,7 +124,18 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
             // edge would not open)
             const bool other_end_at_tip = segs.long_stroke ||
                 ((tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone);
-            if (!(lo <= hi) && cps != 0u && other_end_at_tip) {
+            // The port may be the tip: an edge CutPoint, or a node the knife
+            // passed through (snapped) if the knife comes from no tip (a
+            // stroke going on from a tip at a node would start off the knife
+            // there; and the vertex a knife goes on from must stay a port, or
+            // the stroke would cut nothing). It is where no point is far
+            // enough inside, or, for such a node, where the one that is lies
+            // that near it.
+            const bool fresh = segs.start_vertex == kNone && segs.end_vertex == kNone;
+            const bool port_may_end = other_end_at_tip && (cps != 0u || (fresh && (nodes & ~forced) != 0u));
+            float gap2 = 0.0f;
+            for (int i = 0; i < 3; ++i) gap2 += (ib[i] - pb[i]) * (ib[i] - pb[i]) * hi * hi;
+            if (port_may_end && (!(lo <= hi) || (fresh && cps == 0u && gap2 < kTipNearPort * kTipNearPort))) {
                 codes[f] = cps | (nodes << 4) | (tips << 2);  // the AtPort bits
                 bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
                 return;
