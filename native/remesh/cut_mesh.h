@@ -1,8 +1,8 @@
 // cut_mesh.h - a cut from start to commit, the stages in order:
 //   edge_crossings -> snap_nodes -> face_cutinfo -> edge_cut_bits -> refine_mesh (counts,
 //   scans, new nodes, new faces) -> build_topology of the refined mesh ->
-//   node_wedges (node mapping) -> final attributes -> flip_edges -> topology and
-//   constraint rebuild.
+//   node_wedges (node mapping) -> final attributes -> flip_edges -> topology ->
+//   smooth_nodes -> constraint rebuild.
 // Everything stays in the backend's memory; only counts come back to the host
 // to size the next arrays. The input state is only read: the caller swaps in
 // the result, so a failure anywhere (bad input, out of memory) changes nothing.

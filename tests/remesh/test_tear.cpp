@@ -94,40 +94,43 @@ TEST(Tear, APointPullTearsAFlapAlongOneCrackWithoutCrumbs) {
     // it holds comes off (then it lets go: a free piece under a constant
     // force only flies away faster).
     auto be = backend_under_test();
-    tc::HostMesh m;
-    if (!load_scene(scene_path("cloth_2822.obj"), m)) GTEST_SKIP();
-    tc::SolverParams sp;
-    sp.tear_strain = 1.5f;
-    auto c = be->create_cloth(m, sp, tc::CutParams{});
-    const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
-    uint32_t grab = 0;
-    for (uint32_t i = 0; i < m.positions.size(); ++i) {
-        if (m.positions[i].y > 1.0f - 1e-4f) c->pin(i, m.positions[i]);
-        const vec3 p = m.positions[i], g = m.positions[grab];
-        if (std::fabs(p.x - 0.5f) + 10 * p.y < std::fabs(g.x - 0.5f) + 10 * g.y) grab = i;
-    }
-    int diverged = 0;
-    for (int f = 0; f < 120; ++f) {
-        c->pull(grab, held_by_a_pin(*c, grab) ? vec3{0, -30, 0} : vec3{0, 0, 0});
-        try {
-            c->step(1.0f / 60.0f);
-        } catch (const tc::Error&) {
-            ++diverged;
+    for (const char* name : {"cloth_2822.obj", "cloth_9022.obj"}) {
+        SCOPED_TRACE(name);
+        tc::HostMesh m;
+        if (!load_scene(scene_path(name), m)) GTEST_SKIP();
+        tc::SolverParams sp;
+        sp.tear_strain = 1.5f;
+        auto c = be->create_cloth(m, sp, tc::CutParams{});
+        const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
+        uint32_t grab = 0;
+        for (uint32_t i = 0; i < m.positions.size(); ++i) {
+            if (m.positions[i].y > 1.0f - 1e-4f) c->pin(i, m.positions[i]);
+            const vec3 p = m.positions[i], g = m.positions[grab];
+            if (std::fabs(p.x - 0.5f) + 10 * p.y < std::fabs(g.x - 0.5f) + 10 * g.y) grab = i;
         }
+        int diverged = 0;
+        for (int f = 0; f < 120; ++f) {
+            c->pull(grab, held_by_a_pin(*c, grab) ? vec3{0, -30, 0} : vec3{0, 0, 0});
+            try {
+                c->step(1.0f / 60.0f);
+            } catch (const tc::Error&) {
+                ++diverged;
+            }
+        }
+        EXPECT_EQ(diverged, 0);
+        const tc::ClothSnapshot s = c->snapshot();
+        expect_valid_mesh(s, area0, "point pull");
+        const std::vector<double> a = piece_rest_areas(*c);
+        std::printf("%u tears, %zu pieces:", c->tears(), a.size());
+        for (double x : a) std::printf(" %.4f", x);
+        std::printf("\n");
+        EXPECT_GT(c->tears(), 0u);
+        ASSERT_GE(a.size(), 2u) << "the pull tore nothing off";
+        EXPECT_LE(a.size(), 3u);
+        for (double x : a) EXPECT_GT(x, 10 * face) << "a crumb";
+        for (size_t f = 0; f < s.faces.size() / 3; ++f)
+            ASSERT_GT(tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]), 0.0);
     }
-    EXPECT_EQ(diverged, 0);
-    const tc::ClothSnapshot s = c->snapshot();
-    expect_valid_mesh(s, area0, "point pull");
-    const std::vector<double> a = piece_rest_areas(*c);
-    std::printf("%u tears, %zu pieces:", c->tears(), a.size());
-    for (double x : a) std::printf(" %.4f", x);
-    std::printf("\n");
-    EXPECT_GT(c->tears(), 0u);
-    ASSERT_GE(a.size(), 2u) << "the pull tore nothing off";
-    EXPECT_LE(a.size(), 3u);
-    for (double x : a) EXPECT_GT(x, 10 * face) << "a crumb";
-    for (size_t f = 0; f < s.faces.size() / 3; ++f)
-        ASSERT_GT(tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]), 0.0);
 }
 
 TEST(Tear, TwoHandsPullingAClothApartTearItInTwo) {
