@@ -14,3 +14,10 @@ add_executable(tearcloth_bench
 target_include_directories(tearcloth_bench PRIVATE ${TC_JSON_DIR} ${TC_BENCH_CLI11_DIR})
 target_link_libraries(tearcloth_bench PRIVATE tearcloth_static tc_sample_support)
 target_compile_definitions(tearcloth_bench PRIVATE TC_BENCH_SCENES_DIR="${TC_BENCH_SCENES}")
+
+# tearcloth_soak: tearing, pulls and cuts for many frames through the C API,
+# the invariants after every frame (a small run is a test: tests/CMakeLists.txt).
+add_executable(tearcloth_soak soak_main.cpp)
+target_include_directories(tearcloth_soak PRIVATE ${TC_BENCH_CLI11_DIR})
+target_link_libraries(tearcloth_soak PRIVATE tearcloth tc_sample_support)
+target_compile_definitions(tearcloth_soak PRIVATE TC_BENCH_SCENES_DIR="${TC_BENCH_SCENES}")

@@ -37,3 +37,8 @@ endif()
 if(TC_FUZZ)
   add_subdirectory(fuzz)
 endif()
+# A short soak through the C API (bench/soak_main.cpp): 300 frames of tearing,
+# pulls and cuts on the 2.8k-face scene, the invariants after every frame.
+if(TARGET tearcloth_soak AND EXISTS ${TC_SCENES_DIR}/cloth_2822.obj)
+  add_test(NAME soak_small COMMAND tearcloth_soak --scene ${TC_SCENES_DIR}/cloth_2822.obj --frames 300 --threads 2)
+endif()
