@@ -114,8 +114,8 @@ int main(int argc, char** argv) {
         }
         const tc_status s = tc_cloth_step(c, 1.0f / 60.0f);
         ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
-        if (s == TC_ERROR_DIVERGED) ++diverged;
-        else if (s != TC_OK) fail(f, tc_last_error());
+        if (s == TC_ERROR_DIVERGED && diverged++ == 0) std::printf("frame %d: the first diverged step\n", f);
+        if (s != TC_OK && s != TC_ERROR_DIVERGED) fail(f, tc_last_error());
 
         // the invariants
         tc_cloth_counts(c, &nv, &ni);

@@ -272,6 +272,21 @@ public:
         return faces;
     }
 
+    py::dict events() {
+        std::lock_guard<std::mutex> l(ctx_->mutex());
+        tc_cloth_events e{};
+        e.struct_size = sizeof e;
+        check(tc_cloth_read_events(handle(), &e));
+        py::dict d;
+        d["cuts"] = e.cuts;
+        d["tears"] = e.tears;
+        d["melts"] = e.melts;
+        d["topology_changes"] = e.topology_changes;
+        d["pieces"] = e.pieces;
+        d["faces_cut"] = e.faces_cut;
+        return d;
+    }
+
     uint32_t piece_count() {
         std::lock_guard<std::mutex> l(ctx_->mutex());
         uint32_t n = 0;
@@ -585,6 +600,8 @@ class Error(RuntimeError):
              "clip = view_proj @ (x, y, z, 1) -- it is transposed into the C API's column-major layout; or 16 "
              "numbers already column-major (OpenGL order). points_ndc: (N,2) in [-1, 1].")
         .def("piece_count", &Cloth::piece_count)
+        .def("events", &Cloth::events,
+             "What happened since creation: dict of cuts, tears, melts, topology_changes, pieces, faces_cut.")
         .def("piece_ids", &Cloth::piece_ids, "(V,) uint32 connected-piece id per vertex.")
         .def_property_readonly("_handle", &Cloth::raw_handle, "The raw tc_cloth* (0 once closed); for tests.")
         .def("__repr__", [](Cloth& self) {

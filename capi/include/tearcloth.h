@@ -324,6 +324,23 @@ TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
                                      const float* points_ndc, uint32_t point_count,
                                      uint32_t* out_faces_cut_or_null);
 
+/* What has happened to a cloth, counted from its creation, for a host that
+ * spawns objects, plays sounds or re-uploads its index buffer: compare with
+ * the counts it read last. The host sets struct_size to sizeof(tc_cloth_events)
+ * (at least the 1.3 size, TC_ERROR_STRUCT_SIZE otherwise); a later library
+ * writes no field past it. Since 1.3. */
+typedef struct tc_cloth_events {
+    uint32_t struct_size;
+    uint32_t cuts;              /* tc_cloth_cut* calls that cut something */
+    uint32_t tears;             /* tears made by steps */
+    uint32_t melts;             /* melts made by steps (faces removed) */
+    uint32_t topology_changes;  /* cuts + tears + melts: when it changes, the vertex
+                                   and index counts and the index buffer may have */
+    uint32_t pieces;            /* connected pieces now (as tc_cloth_piece_count) */
+    uint64_t faces_cut;         /* faces cut by those cuts, summed */
+} tc_cloth_events;
+TC_API tc_status tc_cloth_read_events(const tc_cloth* cloth, tc_cloth_events* out_events);
+
 /* Connected pieces of the cloth (engines spawn one object per piece).
  * Piece ids run from 0 to pieces - 1, ordered by their lowest vertex index. */
 TC_API tc_status tc_cloth_piece_count(const tc_cloth* cloth, uint32_t* out_pieces);

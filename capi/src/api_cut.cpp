@@ -1,5 +1,6 @@
 // api_cut.cpp - cutting (world, rest and screen space) and piece queries.
 #include <cmath>
+#include <cstring>
 
 #include "api_guard.h"
 
@@ -69,6 +70,29 @@ TC_API tc_status tc_cloth_cut_screen(tc_cloth* cloth, const float view_proj[16],
                          "of the camera");
         const uint32_t n = co->impl->cut(k, false);
         if (out_faces_cut_or_null) *out_faces_cut_or_null = n;
+        return TC_OK;
+    });
+}
+
+TC_API tc_status tc_cloth_read_events(const tc_cloth* cloth, tc_cloth_events* out_events) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CLOTH(cloth, co);
+        TC_REQUIRE_PTR(out_events);
+        const uint32_t size = out_events->struct_size;
+        if (size < sizeof(tc_cloth_events))
+            return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_read_events: struct_size " + std::to_string(size) +
+                                                   " is smaller than tc_cloth_events of version 1.3 (" +
+                                                   std::to_string(sizeof(tc_cloth_events)) + ")");
+        tc_cloth_events e{};
+        e.struct_size = uint32_t(sizeof e);
+        e.cuts = co->impl->cuts();
+        e.tears = co->impl->tears();
+        e.melts = co->impl->melts();
+        e.topology_changes = co->impl->topology_changes();
+        e.pieces = co->impl->pieces(nullptr);
+        e.faces_cut = co->impl->faces_cut_total();
+        std::memcpy(out_events, &e, sizeof e);  // a newer host's larger struct keeps its tail
+        out_events->struct_size = size;
         return TC_OK;
     });
 }

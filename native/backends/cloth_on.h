@@ -316,6 +316,9 @@ public:
         return true;
     }
     uint32_t tears() const override { return tears_; }
+    uint32_t cuts() const override { return cuts_; }
+    uint64_t faces_cut_total() const override { return faces_cut_total_; }
+    uint32_t topology_changes() const override { return cuts_ + tears_ + melts_; }
     double last_step_seconds() const override { return step_seconds_; }
 
     void pin(uint32_t i, vec3 world_target) override {
@@ -416,6 +419,8 @@ public:
         for (int end = 0; end < 2; ++end)
             if (from[end] >= 0) tips_.consume(from[end]);
         tips_.record(pair, from[0] < 0, first, from[1] < 0, last, space);
+        ++cuts_;
+        faces_cut_total_ += r.faces_cut;
         ++version_;
         tethers_dirty_ = true;
         return r.faces_cut;
@@ -528,6 +533,8 @@ private:
     typename Ex::GraphCache graph_;
     uint64_t version_ = 0;
     uint32_t tears_ = 0;
+    uint32_t cuts_ = 0;
+    uint64_t faces_cut_total_ = 0;
     HeatScratch heat_;
     Array<HeatSource> heat_sources_;
     size_t heat_source_count_ = 0;

@@ -61,6 +61,11 @@ public:
     virtual double last_step_seconds() const = 0;
     // Tears made by steps so far (see SolverParams::tear_strain).
     virtual uint32_t tears() const = 0;
+    // Cuts that cut something, and the faces they cut, so far; and how many
+    // times the vertices and faces changed (cuts, tears, melts).
+    virtual uint32_t cuts() const = 0;
+    virtual uint64_t faces_cut_total() const = 0;
+    virtual uint32_t topology_changes() const = 0;
 
     virtual void pin(uint32_t vertex, vec3 target) = 0;
     virtual void unpin(uint32_t vertex) = 0;

@@ -470,3 +470,65 @@ TEST_CASE("a knife far away misses whatever its blade, and makes no NaN", "[cut]
         CHECK(all_finite(positions(c)));
     }
 }
+
+TEST_CASE("tc_cloth_read_events counts cuts, tears and topology changes", "[events]") {
+    Context ctx;
+    tc_cloth_desc d = no_gravity_desc();
+    tc_cloth* c = make_grid(ctx, centred_grid(), &d);
+    tc_cloth_events e{};
+    TC_CHECK_FAILS(tc_cloth_read_events(c, nullptr), TC_ERROR_NULL_POINTER);
+    e.struct_size = 4;
+    TC_CHECK_FAILS(tc_cloth_read_events(c, &e), TC_ERROR_STRUCT_SIZE);
+    TC_CHECK_FAILS(tc_cloth_read_events(nullptr, &e), TC_ERROR_NULL_POINTER);
+    e.struct_size = sizeof e;
+    TC_REQUIRE_OK(tc_cloth_read_events(c, &e));
+    CHECK(e.struct_size == sizeof e);
+    CHECK(e.cuts == 0u);
+    CHECK(e.tears == 0u);
+    CHECK(e.topology_changes == 0u);
+    CHECK(e.pieces == 1u);
+    CHECK(e.faces_cut == 0u);
+
+    // a knife that misses changes no count
+    const float miss[6] = {5.0f, 5.0f, 0.0f, 6.0f, 5.0f, 0.0f};
+    uint32_t faces = 0;
+    TC_REQUIRE_OK(tc_cloth_cut(c, miss, 2, kBlade, &faces));
+    TC_REQUIRE_OK(tc_cloth_read_events(c, &e));
+    CHECK(e.cuts == 0u);
+    CHECK(e.topology_changes == 0u);
+
+    // a cut across: one cut, its faces, two pieces, a topology change
+    const float across[6] = {-0.8f, 0.03f, 0.0f, 0.8f, 0.03f, 0.0f};
+    TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, kBlade, &faces));
+    TC_REQUIRE_OK(tc_cloth_read_events(c, &e));
+    CHECK(e.cuts == 1u);
+    CHECK(e.faces_cut == faces);
+    CHECK(e.pieces == 2u);
+    CHECK(e.topology_changes == 1u);
+
+    // a refused cut changes no count
+    const float nan_pts[6] = {0.0f, std::nanf(""), 0.0f, 0.1f, 0.1f, 0.0f};
+    CHECK(tc_cloth_cut(c, nan_pts, 2, kBlade, &faces) != TC_OK);
+    tc_cloth_events again{};
+    again.struct_size = sizeof again;
+    TC_REQUIRE_OK(tc_cloth_read_events(c, &again));
+    CHECK(again.cuts == e.cuts);
+    CHECK(again.topology_changes == e.topology_changes);
+}
+
+TEST_CASE("tears show in tc_cloth_read_events", "[events][tear]") {
+    Context ctx;
+    tc_cloth_desc d = cloth_desc();
+    d.tear_strain = 1.12f;
+    tc_cloth* c = make_grid(ctx, grid_desc(14, 4), &d);
+    const float far[3] = {1.4f, 0.485f, -0.085f};
+    TC_REQUIRE_OK(tc_cloth_pin(c, 51, far));
+    for (int i = 0; i < 30; ++i) tc_cloth_step(c, 1.0f / 60.0f);
+    tc_cloth_events e{};
+    e.struct_size = sizeof e;
+    TC_REQUIRE_OK(tc_cloth_read_events(c, &e));
+    CHECK(e.tears > 0u);
+    CHECK(e.cuts == 0u);
+    CHECK(e.topology_changes == e.tears + e.melts);
+    CHECK(e.pieces == piece_count(c));
+}

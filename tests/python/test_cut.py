@@ -160,3 +160,12 @@ def test_pulled_strip_tears_in_two(ctx):
     pieces = np.bincount(ids[tri[:, 0]], weights=area)
     assert pieces.sum() == pytest.approx(0.3, rel=1e-5)
     assert pieces.min() > 0.03  # torn across, not a crumb off the edge
+
+
+def test_events_count_cuts_and_topology_changes(ctx):
+    cloth = ctx.create_grid(width=1.0, height=1.0, res_u=16, res_v=16)
+    e = cloth.events()
+    assert e == dict(cuts=0, tears=0, melts=0, topology_changes=0, pieces=1, faces_cut=0)
+    faces = cloth.cut_rest(ACROSS, BLADE)
+    e = cloth.events()
+    assert e["cuts"] == 1 and e["faces_cut"] == faces and e["pieces"] == 2 and e["topology_changes"] == 1
