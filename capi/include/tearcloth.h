@@ -244,7 +244,10 @@ TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
  * stay pinned to the same target. */
 TC_API tc_status tc_cloth_pin(tc_cloth* cloth, uint32_t vertex, const float target_xyz[3]);
 TC_API tc_status tc_cloth_unpin(tc_cloth* cloth, uint32_t vertex);
-/* An external force (N) on a vertex, held until changed; zero releases. */
+/* An external force (N) on a vertex, held until changed; zero releases. A
+ * vertex lighter than a quarter of the cloth's mean vertex mass (as created;
+ * the corner of a thin face a cut made) is accelerated as if it weighed that
+ * much, so that a gentle pull cannot fling it off. */
 TC_API tc_status tc_cloth_pull(tc_cloth* cloth, uint32_t vertex, const float force_xyz[3]);
 /* Sphere colliders, replacing the previous set: count (cx, cy, cz, radius)
  * quadruples; count 0 removes all. At most 64. */

@@ -86,6 +86,10 @@ inline float mean_edge_length(const HostMesh& m) {
     return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size()));
 }
 
+// A pull accelerates a vertex as if it weighed at least this fraction of the
+// cloth's mean vertex mass (as created).
+constexpr float kPullMassFloor = 0.25f;
+
 // A knife this many mean edges long may end its cracks on an edge (Knife::long_stroke).
 constexpr float kLongStrokeEdges = 4.0f;
 
@@ -141,8 +145,10 @@ public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
         : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)),
           edge_(mean_edge_length(m)), face_area_(mean_face_area(m)), fresh_limit_(st_.vertex_count),
-          created_faces_(uint32_t(m.faces.size() / 3)), rest_diagonal_(bounds_diagonal(m.positions)) {
+          created_faces_(uint32_t(m.faces.size() / 3)), created_vertices_(uint32_t(m.positions.size())),
+          rest_diagonal_(bounds_diagonal(m.positions)) {
         cp_.max_faces = face_budget(cp, created_faces_);
+        sp_.pull_mass_floor = pull_mass_floor();
         tips_.init(ex.memory());
     }
 
@@ -154,6 +160,7 @@ public:
         Constraints c = build_constraints(ex_, st_, p);
         st_.con = std::move(c);
         sp_ = p;
+        sp_.pull_mass_floor = pull_mass_floor();
         ++version_;
     }
     const SolverParams& params() const override { return sp_; }
@@ -186,6 +193,12 @@ public:
         step_seconds_ = ex_.seconds(8, 9);
         if (heat_on_) heat(dt);
         if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt);
+    }
+
+    // A quarter of the mean vertex mass at creation (SolverParams::pull_mass_floor).
+    float pull_mass_floor() const {
+        return created_vertices_ ? kPullMassFloor * sp_.density * face_area_ * float(created_faces_) / float(created_vertices_)
+                                 : 0.0f;
     }
 
     // A melt, unless it would pass the face budget (then the hot part stays
@@ -550,6 +563,7 @@ private:
     float face_area_;            // mean rest face area at creation: a crumb's measure
     uint32_t fresh_limit_;       // vertices below it were not made by cuts or tears
     uint32_t created_faces_;     // the face count at creation (the default face budget's base)
+    uint32_t created_vertices_;  // ... and the vertex count
     float rest_diagonal_;        // the rest shape's bounding-box diagonal at creation
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
     vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused

@@ -54,6 +54,11 @@ struct SolverParams {
     // its shortest rest path to the nearest pin (times tear_strain where the
     // cloth tears, so that it can stretch far enough to). 0 = no tethers.
     float tether_scale = 1.1f;
+    // Not a desc field: set by the cloth from its mesh at creation. A pull
+    // (external force) accelerates a vertex as if it weighed at least this
+    // much (kg): a vertex a cut left with a sliver's mass would otherwise fly
+    // off at the first gentle pull.
+    float pull_mass_floor = 0.0f;
 };
 
 struct CutParams {
