@@ -219,10 +219,10 @@ TC_API tc_status tc_context_device_name(const tc_context* ctx, char* out_name, u
 /* Coordinates are floats: far from the origin they are coarse (spacing 0.0625 m
  * at 1e6 m), and a mesh whose edges are shorter than that spacing cannot be
  * given at all (its triangles round to zero area: TC_ERROR_DEGENERATE_TRIANGLE).
- * Internally a cloth is simulated about its own centre, so a cloth that moves
- * far keeps its precision, but its read-backs round as floats at their
- * distance. Keep the world origin near the action (a floating origin) for
- * fine cloths. */
+ * Internally a cloth is simulated relative to where it was created, so a cloth
+ * created far from the origin keeps its precision, but its read-backs round as
+ * floats at their distance. Keep the world origin near the action (a floating
+ * origin) for fine cloths. */
 TC_API tc_status tc_cloth_create_grid(tc_context* ctx, const tc_cloth_desc* desc_or_null,
                                       const tc_grid_desc* grid, tc_cloth** out_cloth);
 /* positions_xyz: vertex_count xyz triples, the rest shape; indices:
