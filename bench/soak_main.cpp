@@ -42,7 +42,9 @@ int main(int argc, char** argv) {
     std::string scene = std::string(TC_BENCH_SCENES_DIR) + "/cloth_9022.obj";
     int frames = 2000, threads = 0;
     unsigned seed = 1;
-    std::string backend = "cpu";
+    // the backend under test, as the other suites take it (TC_TEST_BACKEND)
+    const char* env_backend = std::getenv("TC_TEST_BACKEND");
+    std::string backend = env_backend && std::string(env_backend) == "cuda" ? "cuda" : "cpu";
     app.add_option("--scene", scene, "OBJ cloth in the XY plane over [0, 1]^2");
     app.add_option("--frames", frames, "frames of 1/60 s");
     app.add_option("--seed", seed, "random seed");

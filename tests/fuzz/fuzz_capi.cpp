@@ -69,11 +69,14 @@ State read_state(const tc_cloth* c) {
     return s;
 }
 
+template <class T>
+bool bit_equal(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
 bool same(const State& a, const State& b) {
-    return a.vertices == b.vertices && a.indices == b.indices &&
-           std::memcmp(a.x.data(), b.x.data(), a.x.size() * 4) == 0 &&
-           std::memcmp(a.rest.data(), b.rest.data(), a.rest.size() * 4) == 0 &&
-           std::memcmp(a.uv.data(), b.uv.data(), a.uv.size() * 4) == 0 && a.idx == b.idx;
+    return a.vertices == b.vertices && a.indices == b.indices && bit_equal(a.x, b.x) && bit_equal(a.rest, b.rest) &&
+           bit_equal(a.uv, b.uv) && a.idx == b.idx;
 }
 
 double rest_area(const State& s) {
