@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Fuzzes the C API for TC_FUZZ_SECONDS (default 90) with libFuzzer, on a
+# Fuzzes the C API for TC_FUZZ_SECONDS (default 90), or for TC_FUZZ_RUNS
+# programs from a fixed seed, with libFuzzer, on a
 # Clang build of the CPU backend under AddressSanitizer and
 # UndefinedBehaviorSanitizer (tests/fuzz/fuzz_capi.cpp checks the contract and
 # the mesh invariants after every call). New inputs go to the build folder's
@@ -24,5 +25,13 @@ cmake --build "$BUILD" -j "$(nproc)" --target fuzz_capi
 mkdir -p "$BUILD/corpus"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-"$BUILD/tests/fuzz/fuzz_capi" -max_total_time="${TC_FUZZ_SECONDS:-90}" -rss_limit_mb=4096 -timeout=30 \
+# TC_FUZZ_RUNS: a fixed number of programs from a fixed seed (what CI runs:
+# the same run every time); else TC_FUZZ_SECONDS of fresh exploration.
+if [ -n "${TC_FUZZ_RUNS:-}" ]; then
+  rm -rf "$BUILD/corpus" && mkdir -p "$BUILD/corpus"
+  limit=(-runs="$TC_FUZZ_RUNS" -seed=1)
+else
+  limit=(-max_total_time="${TC_FUZZ_SECONDS:-90}")
+fi
+"$BUILD/tests/fuzz/fuzz_capi" "${limit[@]}" -rss_limit_mb=4096 -timeout=30 \
   -artifact_prefix="$BUILD/" -print_final_stats=1 "$BUILD/corpus" tests/fuzz/corpus
