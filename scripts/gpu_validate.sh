@@ -7,6 +7,7 @@
 # (scripts/prepare_device_deps.sh fills .deps/ for machines without them).
 #
 #   OUT=gpu-out scripts/gpu_validate.sh     # logs and results under $OUT
+#   TC_VALIDATE_STEPS="racecheck soak" ...   # only some of: ctest bench memcheck racecheck soak cpu
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-gpu-out}
@@ -21,6 +22,8 @@ mkdir -p "$LOGS"
 summary=$OUT/summary.txt
 : >"$summary"
 note() { echo "$*" | tee -a "$summary"; }
+STEPS=" ${TC_VALIDATE_STEPS:-ctest bench memcheck racecheck soak cpu} "
+want() { [[ "$STEPS" == *" $1 "* ]]; }
 
 note "== $(date -u) commit ${TC_COMMIT:-$(git rev-parse --short HEAD 2>/dev/null || echo unknown)} (set TC_COMMIT where the copy has no history of its own)"
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader 2>&1 | sed 's/^/gpu: /' | tee -a "$summary"
@@ -44,8 +47,9 @@ run_ctest() {  # backend
   note "ctest ($1 backend): $(grep -E 'tests passed|tests failed' "$OUT/ctest_$1.log" | tail -1)"
   grep -hE "^ *[0-9]+/[0-9]+ Test|SKIPPED|FAILED|Failure" "$OUT/ctest_$1.log" | head -30 >>"$summary"
 }
-run_ctest cuda
+want ctest && run_ctest cuda
 
+if want bench; then
 "$BUILD/bench/tearcloth_bench" --backend cuda --scenes "$SCENES" --json "$OUT/bench_cuda.json" \
   >"$OUT/bench.txt" 2>&1 || status=1
 cat "$OUT/bench.txt" | tee -a "$summary"
@@ -56,8 +60,9 @@ cat "$LOGS/scene16.txt" | tee -a "$summary"
 "$BUILD/sample_host/tearcloth_sample" --backend cuda --scene "$SCENES/cloth_38298.obj" --out "$LOGS" \
   >"$LOGS/sample.txt" 2>&1 || status=1
 grep -E "device|frame|step|sanity" "$LOGS/sample.txt" | tee -a "$summary"
+fi
 
-if command -v compute-sanitizer >/dev/null; then
+if want memcheck && command -v compute-sanitizer >/dev/null; then
   # memcheck is slow: a handful of cuts and steps on the GPU
   TC_TEST_BACKEND=cuda compute-sanitizer --tool memcheck --error-exitcode 9 \
     "$BUILD/tests/remesh/remesh_tests" --gtest_filter='FacePatterns*:CutBasic*:CutProperties.ClosedLoop*:CutSimulation.CutThroughAPinned*' \
@@ -68,6 +73,29 @@ if command -v compute-sanitizer >/dev/null; then
     >>"$OUT/sanitizer.log" 2>&1
   note "compute-sanitizer memcheck (cuts, steps, pieces on the GPU): exit $r1 and $? ($(grep -cE 'ERROR SUMMARY: 0 errors' "$OUT/sanitizer.log") clean summaries)"
 fi
+if want racecheck && command -v compute-sanitizer >/dev/null; then
+  # racecheck (shared-memory hazards) and synccheck (barrier misuse) over the
+  # cut, tear, melt and step paths; each tool serialises the kernels, so the
+  # cases are small
+  for tool in racecheck synccheck; do
+    : >"$OUT/$tool.log"
+    for cmd in \
+      "remesh/remesh_tests --gtest_filter=CutBasic.*:Strokes.ACrackEndingInside*:Tear.StripPulledApart*:Heat.ARadialField*:Heat.CpuAndGpuMelt*" \
+      "native/native_tests --gtest_filter=SolverPhysics.HangingClothSettles:SolverPhysics.DivergenceIsRolledBack:ConnectedPieces*:Tethers*"; do
+      TC_TEST_BACKEND=cuda timeout ${SANITIZER_TIMEOUT:-240} compute-sanitizer --tool $tool --error-exitcode 9 \
+        "$BUILD/tests/"$cmd >>"$OUT/$tool.log" 2>&1
+      echo "exit $? for $cmd" >>"$OUT/$tool.log"
+    done
+    note "compute-sanitizer $tool: $(grep -E '^exit' "$OUT/$tool.log" | tr '\n' ' ')| $(grep -hE 'ERROR SUMMARY|RACECHECK SUMMARY' "$OUT/$tool.log" | tr '\n' ' ')"
+  done
+fi
+# the soak through the C API on the GPU: tearing, pulls and cuts, invariants every frame
+if want soak && [ -f "$SCENES/cloth_9022.obj" ]; then
+  "$BUILD/bench/tearcloth_soak" --backend cuda --scene "$SCENES/cloth_9022.obj" --frames ${SOAK_FRAMES:-2000} \
+    >"$OUT/soak_cuda.txt" 2>&1 || status=1
+  note "soak (cuda, 9022): $(tail -3 "$OUT/soak_cuda.txt" | tr '\n' ' ')"
+fi
+want cpu || { note "== done, status $status (steps:$STEPS)"; exit $status; }
 run_ctest cpu
 [ "${TC_VALIDATE_CPU_BENCH:-1}" = 0 ] && { note "== done, status $status (CPU bench skipped)"; exit $status; }
 # the CPU backend's figures, with the thread count of a 2-core machine
