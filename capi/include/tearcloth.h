@@ -240,7 +240,11 @@ TC_API void tc_cloth_destroy(tc_cloth* cloth);
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc);
 
 /* Advances by dt seconds (1e-6 <= dt <= 1), in desc.substeps substeps. On
- * TC_ERROR_DIVERGED the cloth is restored to its state before the call. With
+ * TC_ERROR_DIVERGED the cloth is restored to its state before the call: a
+ * speed passed desc.max_speed or a number left float range (a pin moved
+ * kilometres in one step, a pull of 1e10 N, a stiffness near FLT_MAX). Such
+ * inputs are accepted, and every step with them is refused this way until
+ * they change; no buffer ever holds a NaN or infinity. With
  * desc.tear_strain set, the step may tear the cloth (new vertices and faces,
  * as a cut makes), and with heat on it may melt it (vertices and faces
  * removed, see tc_cloth_set_heat_sources): read the counts again after it. */
@@ -270,7 +274,9 @@ TC_API tc_status tc_cloth_set_spheres(tc_cloth* cloth, const float* spheres_xyzr
  * cloth towards desc.ambient_temperature, shrinks it above
  * desc.shrink_temperature and melts it above desc.melt_temperature. A melt
  * removes vertices: the survivors keep their order, so indices above the
- * first melted vertex shift down; read the counts again after a step. */
+ * first melted vertex shift down; read the counts again after a step.
+ * Temperatures saturate at +-1e30 degrees, so that any finite rate, source or
+ * desc keeps them finite. */
 TC_API tc_status tc_cloth_set_heat_sources(tc_cloth* cloth, const float* sources_xyzrq, uint32_t count);
 /* Sets every vertex's temperature (count must be the vertex count) and turns
  * heat on as tc_cloth_set_heat_sources does. */

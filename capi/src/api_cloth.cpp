@@ -56,8 +56,8 @@ TC_API tc_status tc_cloth_create_grid(tc_context* ctx, const tc_cloth_desc* desc
             uint64_t(g.res_u) * g.res_v > 0x1fffffffull)
             return error(TC_ERROR_INVALID_ARGUMENT, "tc_grid_desc.res_u and res_v must be >= 1 and the grid below 2^29 quads");
         const vec3 u{g.axis_u[0], g.axis_u[1], g.axis_u[2]}, v{g.axis_v[0], g.axis_v[1], g.axis_v[2]};
-        if (std::fabs(tc::length(u) - 1) > 1e-3f || std::fabs(tc::length(v) - 1) > 1e-3f ||
-            std::fabs(tc::dot(u, v)) > 1e-3f)
+        if (!(std::fabs(tc::length(u) - 1) <= 1e-3f && std::fabs(tc::length(v) - 1) <= 1e-3f &&
+              std::fabs(tc::dot(u, v)) <= 1e-3f))  // NaN-safe: huge axes overflow to inf, then NaN
             return error(TC_ERROR_INVALID_ARGUMENT, "tc_grid_desc.axis_u and axis_v must be orthogonal unit vectors");
         const tc::HostMesh m =
             tc::make_grid(g.width, g.height, g.res_u, g.res_v, vec3{g.origin[0], g.origin[1], g.origin[2]}, u, v);

@@ -95,8 +95,8 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     for (float f : fs)
         if (!std::isfinite(f)) return error(TC_ERROR_NON_FINITE, "tc_cloth_desc holds a NaN or infinite number");
     if (!(d.density > 0)) return bad("density", "must be > 0");
-    if (d.stretch_stiffness < 0) return bad("stretch_stiffness", "must be >= 0");
-    if (d.bend_stiffness < 0) return bad("bend_stiffness", "must be >= 0");
+    if (!(d.stretch_stiffness >= 0)) return bad("stretch_stiffness", "must be >= 0");
+    if (!(d.bend_stiffness >= 0)) return bad("bend_stiffness", "must be >= 0");
     if (!(d.strain_min > 0 && d.strain_min <= 1)) return bad("strain_min", "must lie in (0, 1]");
     if (!(d.strain_max >= 1)) return bad("strain_max", "must be >= 1");
     if (!(d.damping >= 0 && d.damping < 1)) return bad("damping", "must lie in [0, 1)");

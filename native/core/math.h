@@ -58,6 +58,7 @@ TC_HD TC_INLINE vec2 lerp(vec2 a, vec2 b, float t) { return a + (b - a) * t; }
 TC_HD TC_INLINE bool is_finite(float f) { return f - f == 0.0f; }
 TC_HD TC_INLINE bool is_finite(vec3 a) { return is_finite(a.x) && is_finite(a.y) && is_finite(a.z); }
 
-TC_HD TC_INLINE float clampf(float v, float lo, float hi) { return v < lo ? lo : (v > hi ? hi : v); }
+// NaN-safe: a NaN lands on lo, never passes through.
+TC_HD TC_INLINE float clampf(float v, float lo, float hi) { return v >= lo ? (v <= hi ? v : hi) : lo; }
 
 }  // namespace tc

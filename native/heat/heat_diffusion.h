@@ -6,6 +6,10 @@
 // sources at the current positions. The system is diagonally dominant, so
 // Jacobi iterations converge for any dt; each vertex gathers over its corners
 // in a fixed order (the same result on every backend and thread count).
+// The sums run in double: every float input (temperatures, rates, ambient,
+// diffusivity, cooling, areas up to float range) then has products that fit,
+// and the result saturates at +-kTemperatureLimit, so that no finite input
+// makes a non-finite temperature.
 //
 // In:  ClothState (rest, x, faces, corners, con.face_area, temperature),
 //      #S heat sources in the backend's memory.
@@ -16,6 +20,15 @@
 #include "core/params.h"
 
 namespace tc {
+
+// Temperatures saturate here (degrees).
+constexpr float kTemperatureLimit = 1e30f;
+
+// NaN-safe: anything not in range (NaN included) lands on a bound.
+TC_HD TC_INLINE float saturate_temperature(double t) {
+    return t >= -double(kTemperatureLimit) ? (t <= double(kTemperatureLimit) ? float(t) : kTemperatureLimit)
+                                           : -kTemperatureLimit;
+}
 
 struct HeatScratch {
     Array<float> cot;           // #F by 3: half the clamped cotangent at each corner
@@ -39,7 +52,8 @@ TC_HD TC_INLINE float half_cot(vec3 apex, vec3 p, vec3 q) {
     const vec3 a = p - apex, b = q - apex;
     const float s = length(cross(a, b));
     const float c = dot(a, b);
-    return s > 0.0f ? fmaxf(0.5f * c / s, 0.0f) : 0.0f;
+    // capped: a sliver's cotangent must not overflow the sums
+    return s > 0.0f ? fminf(fmaxf(0.5f * c / s, 0.0f), 1e6f) : 0.0f;
 }
 
 template <class Ex>
@@ -65,36 +79,37 @@ void heat_diffusion(Ex& ex, ClothState& st, HeatScratch& hs, HeatSourcesView src
     });
     ex.for_each(V, [=] TC_HD(uint32_t v) {
         t0[v] = T[v];
-        float rate = 0.0f;
+        double rate = 0.0;
         for (uint32_t i = 0; i < src.count; ++i) {
             const HeatSource s = src.s[i];
-            const vec3 d = x[v] - s.c;
-            const float u = dot(d, d) / (s.r * s.r);
-            if (u < 1.0f) rate += s.rate * (1.0f - u) * (1.0f - u);
+            const double dx = double(x[v].x) - s.c.x, dy = double(x[v].y) - s.c.y, dz = double(x[v].z) - s.c.z;
+            const double u = (dx * dx + dy * dy + dz * dz) / (double(s.r) * s.r);
+            if (u < 1.0) rate += double(s.rate) * (1.0 - u) * (1.0 - u);
         }
-        q[v] = rate;
+        q[v] = saturate_temperature(rate);
     });
 
-    const float D = p.heat_diffusivity, c = p.heat_cooling, amb = p.ambient_temperature, inv_dt = 1.0f / dt;
+    const double D = p.heat_diffusivity, c = p.heat_cooling, amb = p.ambient_temperature, inv_dt = 1.0 / dt;
     const uint32_t n = p.heat_iterations ? p.heat_iterations : 1;
     const float* in = t0;
     for (uint32_t it = 0; it < n; ++it) {
         // the last iterate lands in the temperature array itself
         float* out = (it + 1 == n) ? T : ((it & 1u) ? hs.tb.data() : hs.ta.data());
         ex.for_each(V, [=] TC_HD(uint32_t v) {
-            float area = 0.0f, w = 0.0f, wt = 0.0f;
+            double area = 0.0, w = 0.0, wt = 0.0;
             for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
                 const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
                 const uint32_t k1 = (k + 1) % 3, k2 = (k + 2) % 3;
-                area += farea[f] * (1.0f / 3.0f);
+                area += double(farea[f]) * (1.0 / 3.0);
                 // the edge to corner k1 is opposite corner k2, and the reverse
-                const float w1 = cot[3 * f + k2], w2 = cot[3 * f + k1];
+                const double w1 = cot[3 * f + k2], w2 = cot[3 * f + k1];
                 w += w1 + w2;
                 wt += w1 * in[faces[3 * f + k1]] + w2 * in[faces[3 * f + k2]];
             }
-            const float num = area * (t0[v] * inv_dt + q[v] + c * amb) + D * wt;
-            const float den = area * (inv_dt + c) + D * w;
-            out[v] = den > 0.0f ? num / den : t0[v];
+            const double num = area * (t0[v] * inv_dt + q[v] + c * amb) + D * wt;
+            const double den = area * (inv_dt + c) + D * w;
+            const double t = den > 0.0 ? num / den : double(t0[v]);
+            out[v] = t == t ? saturate_temperature(t) : t0[v];  // inf / inf (a face area past float) keeps t0
         });
         in = out;
     }

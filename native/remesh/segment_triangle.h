@@ -20,12 +20,13 @@ TC_HD TC_INLINE bool segment_triangle(vec3 p, vec3 q, vec3 a, vec3 b, vec3 c, fl
     const float inv = 1.0f / det;
     const vec3 s = p - a;
     u = dot(s, h) * inv;
-    if (u < -tol || u > 1.0f + tol) return false;
+    // written as "inside" tests, so that a NaN (an overflow upstream) misses
+    if (!(u >= -tol && u <= 1.0f + tol)) return false;
     const vec3 qq = cross(s, e1);
     v = dot(d, qq) * inv;
-    if (v < -tol || u + v > 1.0f + tol) return false;
+    if (!(v >= -tol && u + v <= 1.0f + tol)) return false;
     t = dot(e2, qq) * inv;
-    if (t < -tol || t > 1.0f + tol) return false;
+    if (!(t >= -tol && t <= 1.0f + tol)) return false;
     t = clampf(t, 0.0f, 1.0f);
     return true;
 }

@@ -19,7 +19,8 @@ add_executable(capi_tests
   test_heat.cpp
   test_readback.cpp
   test_cut.cpp
-  test_regressions.cpp)
+  test_regressions.cpp
+  test_extremes.cpp)
 target_include_directories(capi_tests PRIVATE ${TC_CATCH2_DIR})
 target_link_libraries(capi_tests PRIVATE tearcloth Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
