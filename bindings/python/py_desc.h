@@ -44,6 +44,7 @@ inline const Field kClothFields[] = {
     TC_FIELD(F32, shrink_temperature), TC_FIELD(F32, melt_temperature), TC_FIELD(F32, shrink_max),
     TC_FIELD(U32, heat_iterations),  TC_FIELD(F32, tether_scale),      TC_FIELD(F32, tear_speed),
     TC_FIELD(U32, max_faces),
+    TC_FIELD(U32, max_vertices),
 };
 #undef TC_FIELD
 

@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 3
+#define TC_VERSION_MINOR 4
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -78,7 +78,8 @@ enum tc_status_values {
     TC_ERROR_DEVICE = 14,             /* the GPU runtime reported an error */
     TC_ERROR_INTERNAL = 15,           /* a bug: please report it with tc_last_error() */
     TC_ERROR_BUDGET = 16              /* since 1.3: a cut would give the cloth more faces than its
-                                         desc's max_faces; nothing was changed */
+                                         desc's max_faces (or, since 1.4, more vertices than its
+                                         max_vertices); nothing was changed */
 };
 
 /* --------------------------------------------------------------- backends */
@@ -164,6 +165,12 @@ typedef struct tc_cloth_desc {
                                   nothing; a tear or melt that would is not made (the step
                                   goes on without it). 0 = four times the faces it was
                                   created with, and at least that many plus 16384 (default) */
+    /* --- since 1.4 */
+    uint32_t max_vertices;     /* the most vertices the cloth may ever have: a cut past it
+                                  is refused with TC_ERROR_BUDGET, a tear or melt past it is
+                                  not made, as for max_faces. 0 = four times the vertices it
+                                  was created with, and at least that many plus 16384
+                                  (default) */
 } tc_cloth_desc;
 
 /* The size of tc_cloth_desc in version 1.0, the smallest struct_size accepted. */

@@ -50,6 +50,7 @@ TC_API void tc_cloth_desc_init(tc_cloth_desc* out, uint32_t struct_size) {
     d->tether_scale = sp.tether_scale;
     d->tear_speed = sp.tear_speed;
     d->max_faces = cp.max_faces;
+    d->max_vertices = cp.max_vertices;
     const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
     full.struct_size = n;
     std::memcpy(out, &full, n);
@@ -151,6 +152,7 @@ tc_status params_from_desc(const tc_cloth_desc* in, SolverParams& sp, CutParams&
     cp.snap = d.cut_snap;
     cp.face_margin = d.cut_face_margin;
     cp.max_faces = d.max_faces;
+    cp.max_vertices = d.max_vertices;
     return TC_OK;
 }
 

@@ -148,6 +148,7 @@ public:
           created_faces_(uint32_t(m.faces.size() / 3)), created_vertices_(uint32_t(m.positions.size())),
           rest_diagonal_(bounds_diagonal(m.positions)) {
         cp_.max_faces = face_budget(cp, created_faces_);
+        cp_.max_vertices = vertex_budget(cp, created_vertices_);
         sp_.pull_mass_floor = pull_mass_floor();
         tips_.init(ex.memory());
     }
@@ -167,6 +168,7 @@ public:
     void set_cut_params(const CutParams& p) override {
         cp_ = p;
         cp_.max_faces = face_budget(p, created_faces_);
+        cp_.max_vertices = vertex_budget(p, created_vertices_);
     }
 
     // A frame: its substeps run as one kernel where the backend has one for

@@ -67,13 +67,21 @@ struct CutParams {
     // The most faces the cloth may have (0: four times its faces at creation,
     // and at least those plus 16384; see face_budget).
     uint32_t max_faces = 0;
+    // The most vertices, the same way (see vertex_budget).
+    uint32_t max_vertices = 0;
 };
 
 // The face budget a cloth created with `created_faces` faces has.
-inline uint32_t face_budget(const CutParams& cp, uint32_t created_faces) {
-    if (cp.max_faces) return cp.max_faces;
-    const uint64_t b = created_faces * 4ull > created_faces + 16384ull ? created_faces * 4ull : created_faces + 16384ull;
+inline uint32_t default_budget(uint32_t created) {
+    const uint64_t b = created * 4ull > created + 16384ull ? created * 4ull : created + 16384ull;
     return b > 0xfffffff0ull ? 0xfffffff0u : uint32_t(b);
+}
+inline uint32_t face_budget(const CutParams& cp, uint32_t created_faces) {
+    return cp.max_faces ? cp.max_faces : default_budget(created_faces);
+}
+// The vertex budget a cloth created with `created_vertices` vertices has.
+inline uint32_t vertex_budget(const CutParams& cp, uint32_t created_vertices) {
+    return cp.max_vertices ? cp.max_vertices : default_budget(created_vertices);
 }
 
 constexpr uint32_t kMaxSpheres = 64;

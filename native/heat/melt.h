@@ -68,7 +68,8 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
     edge_cut_bits(ex, E, edges, st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(), code.data(),
                   ebits.data());
     const CutInfo ci{es, etp, ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, nullptr, nullptr, cp.max_faces ? cp.max_faces : kNone);
+    RefinedMesh rm = refine_mesh(ex, st, ci, nullptr, nullptr, cp.max_faces ? cp.max_faces : kNone,
+                                 cp.max_vertices ? cp.max_vertices : kNone);
 
     Array<uint32_t> keep(mem, rm.face_count);
     uint32_t* kp = keep.data();

@@ -141,7 +141,8 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     }
 
     const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped, cp.max_faces ? cp.max_faces : kNone);
+    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped, cp.max_faces ? cp.max_faces : kNone,
+                                 cp.max_vertices ? cp.max_vertices : kNone);
     ex.stamp(3);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
     ex.stamp(4);
@@ -152,6 +153,10 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     // a pull force stays on the original vertex only, pins on every copy
     ClothState out;
     const uint32_t NV = wm.vertex_count;
+    // the nodes the cut opened have copies now: the vertex budget's last word
+    if (cp.max_vertices && NV > cp.max_vertices)
+        fail(TC_ERROR_BUDGET, "the cut would give the cloth " + std::to_string(NV) + " vertices, past its max_vertices (" +
+                                  std::to_string(cp.max_vertices) + "); nothing was changed");
     out.vertex_count = NV;
     out.face_count = rm.face_count;
     gather_vertices(ex, rm, wm.source.data(), NV, out);

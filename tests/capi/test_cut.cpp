@@ -350,6 +350,41 @@ TEST_CASE("tearing stops at max_faces", "[tear][budget]") {
     CHECK(ni / 3 > 112u);  // it tore, up to the budget
 }
 
+TEST_CASE("a cut or tear past max_vertices is refused with TC_ERROR_BUDGET and changes nothing", "[cut][tear][budget]") {
+    Context ctx;
+    SECTION("a cut") {
+        tc_cloth_desc d = no_gravity_desc();
+        d.max_vertices = 81 + 4;  // the 8 x 8 grid has 81; the cut across opens at least 9 more
+        tc_cloth* c = make_grid(ctx, centred_grid(), &d);
+        const float across[6] = {-0.8f, 0.03f, 0.0f, 0.8f, 0.03f, 0.0f};
+        uint32_t faces = kUntouched;
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_cut(c, across, 2, kBlade, &faces), TC_ERROR_BUDGET);
+        CHECK(mentions(last_error(), "max_vertices"));
+        CHECK(piece_count(c) == 1u);
+        // the same cut with room for it goes through
+        d.max_vertices = 0;
+        TC_REQUIRE_OK(tc_cloth_set_desc(c, &d));
+        TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, kBlade, &faces));
+        CHECK(piece_count(c) == 2u);
+    }
+    SECTION("tearing") {
+        tc_cloth_desc d = cloth_desc();
+        d.tear_strain = 1.12f;
+        d.tear_per_step = 56;
+        d.max_vertices = 84;  // the 14 x 4 grid has 75; a tear opens a few at a time
+        tc_cloth* c = make_grid(ctx, grid_desc(14, 4), &d);
+        const float far[3] = {1.4f, 0.485f, -0.085f};
+        TC_REQUIRE_OK(tc_cloth_pin(c, 51, far));
+        for (int i = 0; i < 30; ++i) {
+            const tc_status s = tc_cloth_step(c, 1.0f / 60.0f);
+            CHECK((s == TC_OK || s == TC_ERROR_DIVERGED));
+            REQUIRE(vertex_count(c) <= 84u);
+            CHECK(all_finite(positions(c)));
+        }
+        CHECK(vertex_count(c) > 75u);  // it tore, up to the budget
+    }
+}
+
 namespace {
 
 // Column-major view-projections of a camera at (0, 0, 2) looking down -z at

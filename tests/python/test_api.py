@@ -19,7 +19,7 @@ def test_version_is_the_headers():
     v = tc.version()
     assert isinstance(v, tuple) and len(v) == 3
     assert all(isinstance(p, int) and p >= 0 for p in v)
-    assert v == tc.HEADER_VERSION == (1, 3, 0)
+    assert v == tc.HEADER_VERSION == (1, 4, 0)
 
 
 def test_constants_match_the_header():
@@ -38,7 +38,7 @@ def test_cloth_desc_defaults_are_the_documented_ones():
                     max_speed=1000, cut_snap=0.1, cut_face_margin=0.1, tear_strain=0.0, tear_per_step=1,
                     heat_diffusivity=0.002, heat_cooling=0.05, ambient_temperature=20.0, shrink_temperature=120.0,
                     melt_temperature=250.0, shrink_max=0.3, heat_iterations=8, tether_scale=1.1,
-                    tear_speed=3.0, max_faces=0)
+                    tear_speed=3.0, max_faces=0, max_vertices=0)
     for k, v in expected.items():
         assert d[k] == pytest.approx(v, rel=1e-6), k
     assert d["gravity"] == pytest.approx((0.0, -9.81, 0.0))
