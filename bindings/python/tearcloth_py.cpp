@@ -187,6 +187,48 @@ public:
         std::lock_guard<std::mutex> l(ctx_->mutex());
         check(tc_cloth_pull(handle(), vertex_index(v), f.data()));
     }
+    void set_pins(const py::object& vertices, const py::object& targets) {
+        py::ssize_t n = 0;
+        farray t = as_rows(targets, 3, "targets", &n);
+        auto v = py::array_t<int64_t, py::array::c_style | py::array::forcecast>::ensure(vertices);
+        if (!v || v.ndim() != 1 || v.shape(0) != n)
+            throw py::value_error("vertices must be a 1-D integer array with one entry per target row");
+        std::vector<uint32_t> vi(static_cast<size_t>(n));
+        for (py::ssize_t k = 0; k < n; ++k) vi[size_t(k)] = vertex_index(v.at(k));
+        std::lock_guard<std::mutex> l(ctx_->mutex());
+        check(tc_cloth_set_pins(handle(), n ? vi.data() : nullptr, n ? t.data() : nullptr, as_u32_count(n, "pin count")));
+    }
+    uint32_t topology_version() {
+        std::lock_guard<std::mutex> l(ctx_->mutex());
+        uint32_t v = 0;
+        check(tc_cloth_topology_version(handle(), &v));
+        return v;
+    }
+    // positions, normals, uvs and indices from one call (one wait on the GPU)
+    py::dict mesh() {
+        std::lock_guard<std::mutex> l(ctx_->mutex());
+        const auto [nv, ni] = counts_locked();
+        py::array_t<float> x({py::ssize_t(nv), py::ssize_t(3)}), n({py::ssize_t(nv), py::ssize_t(3)}),
+            uv({py::ssize_t(nv), py::ssize_t(2)});
+        py::array_t<uint32_t> idx({py::ssize_t(ni / 3), py::ssize_t(3)});
+        tc_mesh_buffers b;
+        tc_mesh_buffers_init(&b, sizeof b);
+        b.vertex_capacity = nv;
+        b.index_capacity = ni;
+        b.positions_xyz = x.mutable_data();
+        b.normals_xyz = n.mutable_data();
+        b.uvs = uv.mutable_data();
+        b.indices = idx.mutable_data();
+        uint32_t version = 0;
+        check(tc_cloth_read_mesh(handle(), &b, nullptr, nullptr, &version));
+        py::dict d;
+        d["positions"] = x;
+        d["normals"] = n;
+        d["uvs"] = uv;
+        d["indices"] = idx;
+        d["topology_version"] = version;
+        return d;
+    }
     void set_spheres(const py::object& spheres) {
         farray a;
         py::ssize_t n = 0;
@@ -557,6 +599,8 @@ class Error(RuntimeError):
         .def("step", &Cloth::step, py::arg("dt"), "Advances by dt seconds (0 < dt <= 1).")
         .def("pin", &Cloth::pin, py::arg("vertex"), py::arg("target") = py::none(),
              "Pins a vertex at target (x, y, z); None pins it where it is now.")
+        .def("set_pins", &Cloth::set_pins, py::arg("vertices"), py::arg("targets"),
+             "Pins (or moves) many vertices at once: vertices (N,) distinct, targets (N,3). All or nothing.")
         .def("unpin", &Cloth::unpin, py::arg("vertex"))
         .def("pull", &Cloth::pull, py::arg("vertex"), py::arg("force"),
              "Holds an external force (N) on a vertex until changed; zero releases.")
@@ -600,6 +644,10 @@ class Error(RuntimeError):
              "clip = view_proj @ (x, y, z, 1) -- it is transposed into the C API's column-major layout; or 16 "
              "numbers already column-major (OpenGL order). points_ndc: (N,2) in [-1, 1].")
         .def("piece_count", &Cloth::piece_count)
+        .def("topology_version", &Cloth::topology_version,
+             "Changes whenever a cut, tear or melt added or removed vertices or faces, and only then.")
+        .def("mesh", &Cloth::mesh,
+             "dict of positions (V,3), normals (V,3), uvs (V,2), indices (F,3) and topology_version, read in one call.")
         .def("events", &Cloth::events,
              "What happened since creation: dict of cuts, tears, melts, topology_changes, pieces, faces_cut.")
         .def("piece_ids", &Cloth::piece_ids, "(V,) uint32 connected-piece id per vertex.")

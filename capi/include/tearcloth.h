@@ -261,6 +261,13 @@ TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
  * pinned vertex moves its target. Copies of a pinned vertex made by a cut
  * stay pinned to the same target. */
 TC_API tc_status tc_cloth_pin(tc_cloth* cloth, uint32_t vertex, const float target_xyz[3]);
+/* Pins (or moves the pins of) count vertices at once, in one upload: for
+ * hosts that move many pins a frame (a grabbed edge, a hand). Vertex k goes
+ * to targets_xyz[3k..3k+2]. All or nothing: an index out of range, a vertex
+ * listed twice or a target that is not finite fails the whole call and pins
+ * nothing. count 0 does nothing. Since 1.4. */
+TC_API tc_status tc_cloth_set_pins(tc_cloth* cloth, const uint32_t* vertices, const float* targets_xyz,
+                                   uint32_t count);
 TC_API tc_status tc_cloth_unpin(tc_cloth* cloth, uint32_t vertex);
 /* An external force (N) on a vertex, held until changed; zero releases. A
  * vertex lighter than a quarter of the cloth's mean vertex mass (as created;
@@ -292,6 +299,35 @@ TC_API tc_status tc_cloth_read_temperatures(const tc_cloth* cloth, float* out_te
                                             uint32_t capacity_vertices);
 
 /* ------------------------------------------------------------ read-back */
+
+/* The buffers a renderer needs, filled by one call (tc_cloth_read_mesh): any
+ * pointer may be NULL. Fill with tc_mesh_buffers_init (struct_size). Since
+ * 1.4. */
+typedef struct tc_mesh_buffers {
+    uint32_t struct_size;
+    uint32_t vertex_capacity; /* vertices each vertex buffer below holds */
+    uint32_t index_capacity;  /* indices the index buffer holds */
+    uint32_t reserved;        /* 0 */
+    float* positions_xyz;     /* world positions, 3 floats a vertex, or NULL */
+    float* normals_xyz;       /* unit vertex normals, 3 floats a vertex, or NULL */
+    float* uvs;               /* 2 floats a vertex, or NULL */
+    uint32_t* indices;        /* 3 a face, or NULL */
+} tc_mesh_buffers;
+TC_API void tc_mesh_buffers_init(tc_mesh_buffers* buffers, uint32_t struct_size);
+/* Fills every buffer given in one call, with one wait for the backend (on
+ * CUDA the copies then run back to back), and returns the counts and the
+ * topology version (see tc_cloth_topology_version); any out pointer may be
+ * NULL. The counts are returned also when a capacity is too small
+ * (TC_ERROR_CAPACITY_TOO_SMALL, nothing written to the buffers), so that a
+ * host can grow its buffers and call again. */
+TC_API tc_status tc_cloth_read_mesh(const tc_cloth* cloth, const tc_mesh_buffers* buffers,
+                                    uint32_t* out_vertex_count_or_null, uint32_t* out_index_count_or_null,
+                                    uint32_t* out_topology_version_or_null);
+/* A number that changes whenever vertices or faces were added or removed (a
+ * cut, a tear, a melt) and only then: re-upload the index buffer when it
+ * differs from the one read last. Positions and normals change every step.
+ * Since 1.4. */
+TC_API tc_status tc_cloth_topology_version(const tc_cloth* cloth, uint32_t* out_version);
 
 /* Either output may be NULL, not both. */
 TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count_or_null,

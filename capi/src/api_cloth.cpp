@@ -1,5 +1,7 @@
 // api_cloth.cpp - cloth creation, stepping, pins and forces, read-back.
 #include <cmath>
+#include <cstring>
+#include <vector>
 
 #include "api_desc.h"
 
@@ -126,6 +128,36 @@ TC_API tc_status tc_cloth_pin(tc_cloth* cloth, uint32_t vertex, const float targ
     });
 }
 
+TC_API tc_status tc_cloth_set_pins(tc_cloth* cloth, const uint32_t* vertices, const float* targets_xyz,
+                                   uint32_t count) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CLOTH(cloth, co);
+        if (count == 0) return TC_OK;
+        TC_REQUIRE_PTR(vertices);
+        TC_REQUIRE_PTR(targets_xyz);
+        const uint32_t n = co->impl->vertex_count();
+        std::vector<uint8_t> seen(n, 0);
+        std::vector<vec3> targets(count);
+        for (uint32_t k = 0; k < count; ++k) {
+            const uint32_t v = vertices[k];
+            if (v >= n)
+                return error(TC_ERROR_OUT_OF_RANGE, "tc_cloth_set_pins: vertices[" + std::to_string(k) + "] = " +
+                                                        std::to_string(v) + " is past the vertex count " +
+                                                        std::to_string(n) + "; nothing was pinned");
+            if (seen[v])
+                return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_set_pins: vertex " + std::to_string(v) +
+                                                            " is listed twice; nothing was pinned");
+            seen[v] = 1;
+            if (!finite3(targets_xyz + 3 * size_t(k)))
+                return error(TC_ERROR_NON_FINITE, "tc_cloth_set_pins: target " + std::to_string(k) +
+                                                      " is not finite; nothing was pinned");
+            targets[k] = vec3{targets_xyz[3 * k], targets_xyz[3 * k + 1], targets_xyz[3 * k + 2]};
+        }
+        co->impl->set_pins(vertices, targets.data(), count);
+        return TC_OK;
+    });
+}
+
 TC_API tc_status tc_cloth_unpin(tc_cloth* cloth, uint32_t vertex) {
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
@@ -195,6 +227,49 @@ TC_READ_VERTEX_BUFFER(tc_cloth_read_rest_positions, vec3, read_rest_positions)
 TC_READ_VERTEX_BUFFER(tc_cloth_read_velocities, vec3, read_velocities)
 TC_READ_VERTEX_BUFFER(tc_cloth_read_normals, vec3, read_normals)
 TC_READ_VERTEX_BUFFER(tc_cloth_read_uvs, vec2, read_uvs)
+
+TC_API void tc_mesh_buffers_init(tc_mesh_buffers* b, uint32_t struct_size) {
+    if (!b || struct_size < sizeof(uint32_t)) return;
+    tc_mesh_buffers full{};
+    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
+    full.struct_size = n;
+    std::memcpy(b, &full, n);
+}
+
+TC_API tc_status tc_cloth_read_mesh(const tc_cloth* cloth, const tc_mesh_buffers* buffers, uint32_t* out_vertex_count,
+                                    uint32_t* out_index_count, uint32_t* out_topology_version) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CLOTH(cloth, co);
+        TC_REQUIRE_PTR(buffers);
+        if (buffers->struct_size < sizeof(tc_mesh_buffers))
+            return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_read_mesh: buffers->struct_size " +
+                                                   std::to_string(buffers->struct_size) + " is smaller than tc_mesh_buffers (" +
+                                                   std::to_string(sizeof(tc_mesh_buffers)) +
+                                                   "): fill it with tc_mesh_buffers_init first");
+        const tc_mesh_buffers& b = *buffers;
+        const uint32_t nv = co->impl->vertex_count(), ni = 3 * co->impl->face_count();
+        if (out_vertex_count) *out_vertex_count = nv;
+        if (out_index_count) *out_index_count = ni;
+        if (out_topology_version) *out_topology_version = co->impl->topology_changes();
+        const bool vertex_buffers = b.positions_xyz || b.normals_xyz || b.uvs;
+        if (vertex_buffers)
+            if (tc_status s = check_capacity(b.vertex_capacity, nv, "tc_cloth_read_mesh", "vertices")) return s;
+        if (b.indices)
+            if (tc_status s = check_capacity(b.index_capacity, ni, "tc_cloth_read_mesh", "indices")) return s;
+        co->impl->read_mesh(reinterpret_cast<vec3*>(b.positions_xyz), reinterpret_cast<vec3*>(b.normals_xyz),
+                            reinterpret_cast<vec2*>(b.uvs), b.indices);
+        return TC_OK;
+    });
+}
+
+TC_API tc_status tc_cloth_topology_version(const tc_cloth* cloth, uint32_t* out_version) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CLOTH(cloth, co);
+        TC_REQUIRE_PTR(out_version);
+        *out_version = co->impl->topology_changes();
+        return TC_OK;
+    });
+}
 
 TC_API tc_status tc_cloth_read_indices(const tc_cloth* cloth, uint32_t* out_indices, uint32_t capacity_indices) {
     return guarded(__func__, [&]() -> tc_status {

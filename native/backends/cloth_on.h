@@ -346,6 +346,35 @@ public:
         write_one(st_.x, i, target);
         write_one(st_.v, i, vec3{0.0f, 0.0f, 0.0f});
     }
+    void set_pins(const uint32_t* vertices, const vec3* world_targets, uint32_t count) override {
+        if (count == 0) return;
+        std::vector<vec3> local(world_targets, world_targets + count);
+        for (vec3& t : local) t = t - anchor_;
+        Memory& mem = ex_.memory();
+        Array<uint32_t> av(mem, count), fresh(mem, 1);
+        Array<vec3> at(mem, count);
+        av.upload(vertices, count);
+        at.upload(local);
+        fresh.set_zero();
+        const uint32_t* vs = av.data();
+        const vec3* ts = at.data();
+        uint32_t* pinned = st_.pinned.data();
+        uint32_t* any_new = fresh.data();
+        vec3* tg = st_.pin_target.data();
+        vec3* x = st_.x.data();
+        vec3* v = st_.v.data();
+        // the vertices are distinct (the API checks), so no two threads write one
+        ex_.for_each(count, [=] TC_HD(uint32_t k) {
+            const uint32_t i = vs[k];
+            if (!pinned[i]) atomic_or(any_new, 1u);
+            tg[i] = ts[k];
+            pinned[i] = 1u;
+            x[i] = ts[k];
+            v[i] = vec3{0.0f, 0.0f, 0.0f};
+        });
+        // as pin(): moved pins keep their tethers, new ones change them
+        if (read_one(fresh, 0)) tethers_dirty_ = true;
+    }
     void unpin(uint32_t i) override {
         if (read_one(st_.pinned, i)) tethers_dirty_ = true;
         write_one(st_.pinned, i, 0u);
@@ -367,6 +396,20 @@ public:
     }
     void read_uvs(vec2* out) const override { st_.uv.download(out, st_.vertex_count); }
     void read_indices(uint32_t* out) const override { st_.faces.download(out, 3 * size_t(st_.face_count)); }
+    void read_mesh(vec3* x, vec3* normals, vec2* uv, uint32_t* indices) override {
+        const uint32_t V = st_.vertex_count;
+        Array<vec3> n;
+        if (normals) {
+            n = Array<vec3>(ex_.memory(), V);
+            vertex_normals(ex_, st_, n.data());
+        }
+        if (x) st_.x.download_async(x, V);
+        if (normals) n.download_async(normals, V);
+        if (uv) st_.uv.download_async(uv, V);
+        if (indices) st_.faces.download_async(indices, 3 * size_t(st_.face_count));
+        ex_.memory().finish();
+        if (x) shift_to_world(x);
+    }
 
     // A cut, going on from the crack tips its ends were given at (see
     // remesh/crack_tips.h): such an end is moved onto the tip's vertex, where
@@ -514,6 +557,9 @@ private:
     }
     void to_world(const Array<vec3>& a, vec3* out) const {
         a.download(out, st_.vertex_count);
+        shift_to_world(out);
+    }
+    void shift_to_world(vec3* out) const {
         if (anchor_.x != 0.0f || anchor_.y != 0.0f || anchor_.z != 0.0f)
             for (uint32_t i = 0; i < st_.vertex_count; ++i) out[i] = out[i] + anchor_;
     }

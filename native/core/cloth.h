@@ -68,6 +68,8 @@ public:
     virtual uint32_t topology_changes() const = 0;
 
     virtual void pin(uint32_t vertex, vec3 target) = 0;
+    // count distinct vertices pinned at once (one upload, one read).
+    virtual void set_pins(const uint32_t* vertices, const vec3* targets, uint32_t count) = 0;
     virtual void unpin(uint32_t vertex) = 0;
     virtual void pull(uint32_t vertex, vec3 force) = 0;
     virtual void set_spheres(const std::vector<Sphere>& spheres) = 0;
@@ -91,6 +93,8 @@ public:
     virtual void read_normals(vec3* out) = 0;
     virtual void read_uvs(vec2* out) const = 0;
     virtual void read_indices(uint32_t* out) const = 0;
+    // Any of the four (each may be null) with one wait for the backend.
+    virtual void read_mesh(vec3* x, vec3* normals, vec2* uv, uint32_t* indices) = 0;
 
     // Cuts along the knife's surface, against the current shape or the rest
     // shape; all or nothing. Returns the number of faces cut.

@@ -22,6 +22,10 @@ public:
     virtual void deallocate(void* p) noexcept = 0;
     virtual void to_space(void* dst, const void* host_src, size_t bytes) = 0;
     virtual void to_host(void* host_dst, const void* src, size_t bytes) const = 0;
+    // A copy to the host that may still be running on return; finish() waits
+    // for every one (several read-backs, one wait).
+    virtual void to_host_async(void* host_dst, const void* src, size_t bytes) const { to_host(host_dst, src, bytes); }
+    virtual void finish() const {}
     virtual void within(void* dst, const void* src, size_t bytes) = 0;
     virtual void zero(void* dst, size_t bytes) = 0;
     virtual bool is_host() const = 0;
@@ -75,6 +79,10 @@ public:
     void upload(const std::vector<T>& host) { upload(host.data(), host.size()); }
     void download(T* host, size_t count) const {
         if (count) mem_->to_host(host, ptr_, count * sizeof(T));
+    }
+    // As download, landing by the memory's next finish().
+    void download_async(T* host, size_t count) const {
+        if (count) mem_->to_host_async(host, ptr_, count * sizeof(T));
     }
     std::vector<T> to_vector() const {
         std::vector<T> h(n_);

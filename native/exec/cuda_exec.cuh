@@ -83,6 +83,10 @@ public:
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_));
         TC_CUDA(cudaStreamSynchronize(stream_));
     }
+    void to_host_async(void* dst, const void* src, size_t bytes) const override {
+        TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_));
+    }
+    void finish() const override { TC_CUDA(cudaStreamSynchronize(stream_)); }
     void within(void* dst, const void* src, size_t bytes) override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToDevice, stream_));
     }

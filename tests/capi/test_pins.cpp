@@ -166,3 +166,57 @@ TEST_CASE("a zero force releases a pull", "[pull]") {
         CHECK(zr < zh - 1e-3);  // but no longer accelerates
     }
 }
+
+TEST_CASE("tc_cloth_set_pins pins many vertices in one call, all or nothing", "[pin][set_pins]") {
+    Context ctx;
+    // the top row of the 8 x 8 grid: vertices 72 to 80 at y = 1
+    std::vector<uint32_t> top;
+    std::vector<float> targets;
+    for (uint32_t i = 0; i <= 8; ++i) {
+        top.push_back(72 + i);
+        targets.insert(targets.end(), {i / 8.0f, 1.0f, 0.0f});
+    }
+    SECTION("bad lists are refused and pin nothing") {
+        tc_cloth* c = make_grid(ctx, 8, 8);
+        std::vector<uint32_t> twice = top;
+        twice[3] = twice[5];
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_set_pins(c, twice.data(), targets.data(), 9), TC_ERROR_INVALID_ARGUMENT);
+        std::vector<uint32_t> past = top;
+        past[8] = 81;
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_set_pins(c, past.data(), targets.data(), 9), TC_ERROR_OUT_OF_RANGE);
+        std::vector<float> nan = targets;
+        nan[3 * 6 + 1] = kNaN;
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_set_pins(c, top.data(), nan.data(), 9), TC_ERROR_NON_FINITE);
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_set_pins(c, nullptr, targets.data(), 9), TC_ERROR_NULL_POINTER);
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_set_pins(c, top.data(), nullptr, 9), TC_ERROR_NULL_POINTER);
+        TC_CHECK_OK(tc_cloth_set_pins(c, nullptr, nullptr, 0));  // nothing to do
+        // none of the refused calls pinned anything: the whole cloth falls
+        step(c, 20);
+        const std::vector<float> x = positions(c);
+        for (uint32_t v : top) CHECK(at(x, v).y < 0.9);
+    }
+    SECTION("the same as one tc_cloth_pin per vertex, bit for bit") {
+        tc_cloth* a = make_grid(ctx, 8, 8);
+        tc_cloth* b = make_grid(ctx, 8, 8);
+        TC_REQUIRE_OK(tc_cloth_set_pins(a, top.data(), targets.data(), 9));
+        for (uint32_t k = 0; k < 9; ++k) TC_REQUIRE_OK(tc_cloth_pin(b, top[k], &targets[3 * k]));
+        for (int frame = 0; frame < 30; ++frame) {
+            // the whole edge moves a little every frame, as a hand would
+            for (uint32_t k = 0; k < 9; ++k) targets[3 * k + 2] = 0.01f * frame;
+            TC_REQUIRE_OK(tc_cloth_set_pins(a, top.data(), targets.data(), 9));
+            for (uint32_t k = 0; k < 9; ++k) TC_REQUIRE_OK(tc_cloth_pin(b, top[k], &targets[3 * k]));
+            step(a, 1);
+            step(b, 1);
+        }
+        const std::vector<float> xa = positions(a), xb = positions(b);
+        CHECK(bit_equal(xa, xb));
+        for (uint32_t k = 0; k < 9; ++k) {
+            CHECK(xa[3 * top[k]] == targets[3 * k]);
+            CHECK(xa[3 * top[k] + 1] == 1.0f);
+            CHECK(xa[3 * top[k] + 2] == targets[3 * k + 2]);
+        }
+        // the rest hangs below the edge and follows it
+        for (uint32_t v = 0; v <= 8; ++v) CHECK(at(xa, v).y < 0.1);
+        CHECK(mean(xa).z > 0.05);
+    }
+}

@@ -161,3 +161,121 @@ TEST_CASE("velocities are zero at first and match the motion", "[readback]") {
     REQUIRE(all_finite(v));
     for (uint32_t k = 0; k < 25; ++k) CHECK(at(v, k).y < 0.0);  // all falling
 }
+
+TEST_CASE("tc_cloth_read_mesh fills what is asked in one call, the same as the single reads", "[readback][read_mesh]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, 8, 8);
+    const float corner[3] = {0.0f, 1.0f, 0.0f};
+    TC_REQUIRE_OK(tc_cloth_pin(c, 72, corner));
+    step(c, 10);
+    const uint32_t nv = vertex_count(c), ni = index_count(c);
+    std::vector<float> x(3 * nv, kNaN), n(3 * nv, kNaN), uv(2 * nv, kNaN);
+    std::vector<uint32_t> idx(ni, kSentinelWord);
+    tc_mesh_buffers b;
+    tc_mesh_buffers_init(&b, sizeof b);
+    CHECK(b.struct_size == sizeof b);
+    CHECK(b.positions_xyz == nullptr);
+    b.vertex_capacity = nv;
+    b.index_capacity = ni;
+    b.positions_xyz = x.data();
+    b.normals_xyz = n.data();
+    b.uvs = uv.data();
+    b.indices = idx.data();
+    uint32_t got_v = 0, got_i = 0, version = 99;
+    TC_REQUIRE_OK(tc_cloth_read_mesh(c, &b, &got_v, &got_i, &version));
+    CHECK(got_v == nv);
+    CHECK(got_i == ni);
+    CHECK(version == 0u);
+    CHECK(bit_equal(x, positions(c)));
+    CHECK(bit_equal(n, normals(c)));
+    CHECK(bit_equal(uv, uvs(c)));
+    CHECK(bit_equal(idx, indices(c)));
+
+    SECTION("any buffer may be left out") {
+        std::vector<float> x2(3 * nv, kNaN);
+        tc_mesh_buffers only;
+        tc_mesh_buffers_init(&only, sizeof only);
+        only.vertex_capacity = nv;
+        only.positions_xyz = x2.data();
+        TC_REQUIRE_OK(tc_cloth_read_mesh(c, &only, nullptr, nullptr, nullptr));
+        CHECK(bit_equal(x2, x));
+        tc_mesh_buffers none;
+        tc_mesh_buffers_init(&none, sizeof none);
+        got_v = got_i = 0;
+        TC_REQUIRE_OK(tc_cloth_read_mesh(c, &none, &got_v, &got_i, nullptr));  // counts only
+        CHECK(got_v == nv);
+        CHECK(got_i == ni);
+    }
+    SECTION("a small capacity fails, writes no buffer and still gives the counts") {
+        std::vector<float> x2(3 * nv, kNaN);
+        tc_mesh_buffers small = b;
+        small.positions_xyz = x2.data();
+        small.normals_xyz = small.uvs = nullptr;
+        small.indices = nullptr;
+        small.vertex_capacity = nv - 1;
+        got_v = 0;
+        TC_CHECK_FAILS(tc_cloth_read_mesh(c, &small, &got_v, nullptr, nullptr), TC_ERROR_CAPACITY_TOO_SMALL);
+        CHECK(got_v == nv);
+        CHECK(!all_finite(x2));  // untouched NaNs
+        std::vector<uint32_t> i2(ni, kSentinelWord);
+        small.positions_xyz = nullptr;
+        small.indices = i2.data();
+        small.index_capacity = ni - 3;
+        TC_CHECK_FAILS(tc_cloth_read_mesh(c, &small, nullptr, nullptr, nullptr), TC_ERROR_CAPACITY_TOO_SMALL);
+        CHECK(all_sentinel(i2));
+    }
+    SECTION("bad structs and handles are refused") {
+        TC_CHECK_FAILS(tc_cloth_read_mesh(c, nullptr, nullptr, nullptr, nullptr), TC_ERROR_NULL_POINTER);
+        tc_mesh_buffers old = b;
+        old.struct_size = 8;
+        TC_CHECK_FAILS(tc_cloth_read_mesh(c, &old, nullptr, nullptr, nullptr), TC_ERROR_STRUCT_SIZE);
+        TC_CHECK_FAILS(tc_cloth_read_mesh(nullptr, &b, nullptr, nullptr, nullptr), TC_ERROR_NULL_POINTER);
+    }
+}
+
+TEST_CASE("the topology version changes with cuts, tears and melts, and only then", "[readback][topology_version]") {
+    Context ctx;
+    tc_cloth_desc d = cloth_desc();
+    d.tear_strain = 1.3f;
+    tc_cloth* c = make_grid(ctx, 16, 16, &d);
+    const float tl[3] = {0.0f, 1.0f, 0.0f}, tr[3] = {1.0f, 1.0f, 0.0f};
+    TC_REQUIRE_OK(tc_cloth_pin(c, 16 * 17, tl));
+    TC_REQUIRE_OK(tc_cloth_pin(c, 16 * 17 + 16, tr));
+    uint32_t v0 = 99, v = 99;
+    TC_REQUIRE_OK(tc_cloth_topology_version(c, &v0));
+    CHECK(v0 == 0u);
+    step(c, 20);  // hangs, does not tear
+    TC_REQUIRE_OK(tc_cloth_topology_version(c, &v));
+    CHECK(v == v0);
+    const uint32_t faces_before = index_count(c);
+    const float knife[6] = {0.3f, -0.1f, 0.0f, 0.3f, 0.5f, 0.0f}, blade[3] = {0.0f, 0.0f, 1.0f};
+    uint32_t cut = 0;
+    TC_REQUIRE_OK(tc_cloth_cut_rest(c, knife, 2, blade, &cut));
+    REQUIRE(cut > 0u);
+    TC_REQUIRE_OK(tc_cloth_topology_version(c, &v));
+    CHECK(v == v0 + 1);
+    CHECK(index_count(c) > faces_before);
+    // a knife that misses changes nothing
+    const float miss[6] = {5.0f, 5.0f, 0.0f, 6.0f, 5.0f, 0.0f};
+    TC_REQUIRE_OK(tc_cloth_cut_rest(c, miss, 2, blade, &cut));
+    CHECK(cut == 0u);
+    uint32_t v2 = 0;
+    TC_REQUIRE_OK(tc_cloth_topology_version(c, &v2));
+    CHECK(v2 == v);
+    // a melt: the version moves on with the counts
+    const float hot[5] = {0.8f, 0.2f, 0.0f, 0.15f, 4000.0f};
+    TC_REQUIRE_OK(tc_cloth_set_heat_sources(c, hot, 1));
+    const uint32_t nv_before = vertex_count(c);
+    for (int k = 0; k < 60 && vertex_count(c) == nv_before; ++k) {
+        const tc_status s = tc_cloth_step(c, 1.0f / 60.0f);
+        CHECK((s == TC_OK || s == TC_ERROR_DIVERGED));
+    }
+    REQUIRE(vertex_count(c) != nv_before);
+    TC_REQUIRE_OK(tc_cloth_topology_version(c, &v2));
+    CHECK(v2 > v);
+    tc_cloth_events e;
+    e.struct_size = sizeof e;
+    TC_REQUIRE_OK(tc_cloth_read_events(c, &e));
+    CHECK(v2 == e.topology_changes);
+    CHECK(e.melts >= 1u);
+}

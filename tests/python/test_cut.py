@@ -169,3 +169,40 @@ def test_events_count_cuts_and_topology_changes(ctx):
     faces = cloth.cut_rest(ACROSS, BLADE)
     e = cloth.events()
     assert e["cuts"] == 1 and e["faces_cut"] == faces and e["pieces"] == 2 and e["topology_changes"] == 1
+
+
+def test_mesh_reads_every_buffer_at_once_and_tracks_the_topology(ctx):
+    cloth = ctx.create_grid(width=1.0, height=1.0, res_u=16, res_v=16)
+    cloth.pin(16 * 17)
+    for _ in range(5):
+        cloth.step(1.0 / 60.0)
+    m = cloth.mesh()
+    np.testing.assert_array_equal(m["positions"], cloth.positions)
+    np.testing.assert_array_equal(m["normals"], cloth.normals)
+    np.testing.assert_array_equal(m["uvs"], cloth.uvs)
+    np.testing.assert_array_equal(m["indices"], cloth.indices)
+    assert m["topology_version"] == cloth.topology_version() == 0
+    cloth.step(1.0 / 60.0)
+    assert cloth.topology_version() == 0  # steps move vertices, not the topology
+    assert cloth.cut_rest(ACROSS, BLADE) > 0
+    m2 = cloth.mesh()
+    assert m2["topology_version"] == cloth.topology_version() == 1
+    assert len(m2["indices"]) > len(m["indices"])
+
+
+def test_set_pins_holds_an_edge_and_refuses_bad_lists_whole(ctx):
+    cloth = ctx.create_grid(width=1.0, height=1.0, res_u=8, res_v=8)
+    top = np.arange(72, 81)
+    targets = np.stack([np.linspace(0, 1, 9), np.ones(9), np.zeros(9)], axis=1)
+    with pytest.raises(tc.Error):
+        cloth.set_pins(np.array([72, 73, 73]), targets[:3])  # listed twice
+    bad = targets.copy()
+    bad[4, 1] = np.nan
+    with pytest.raises(tc.Error):
+        cloth.set_pins(top, bad)
+    cloth.set_pins(top, targets)
+    for _ in range(20):
+        cloth.step(1.0 / 60.0)
+    x = cloth.positions
+    np.testing.assert_array_equal(x[top], targets.astype(np.float32))
+    assert x[:9, 1].max() < 0.1  # the rest hangs below the edge
