@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(tearcloth VERSION 1.0.0 LANGUAGES C CXX)
+project(tearcloth VERSION 1.4.0 LANGUAGES C CXX)  # the C API version (tearcloth.h)
 
 # ---------------------------------------------------------------- options
 set(TC_WITH_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO (when nvcc is found), ON or OFF")
@@ -99,7 +99,9 @@ if(TC_HAVE_CUDA)
 endif()
 
 add_library(tearcloth SHARED $<TARGET_OBJECTS:tearcloth_objects>)
-target_include_directories(tearcloth PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/capi/include>)
+add_library(tearcloth::tearcloth ALIAS tearcloth)  # the name a host sees through find_package
+target_include_directories(tearcloth PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/capi/include>
+                                            $<INSTALL_INTERFACE:include>)
 target_link_libraries(tearcloth PRIVATE Threads::Threads)
 if(TC_HAVE_CUDA)
   target_link_libraries(tearcloth PRIVATE CUDA::cudart_static)
@@ -121,8 +123,22 @@ target_link_libraries(tearcloth_static PUBLIC tearcloth_objects)
 target_compile_definitions(tearcloth_static INTERFACE TC_STATIC)
 set_target_properties(tearcloth_static PROPERTIES LINKER_LANGUAGE CXX)
 
-install(TARGETS tearcloth LIBRARY DESTINATION lib RUNTIME DESTINATION bin ARCHIVE DESTINATION lib)
-install(FILES capi/include/tearcloth.h DESTINATION include)
+# cmake --install gives find_package(tearcloth CONFIG) and tearcloth::tearcloth
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS tearcloth EXPORT tearclothTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(FILES capi/include/tearcloth.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(_tc_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/tearcloth)
+install(EXPORT tearclothTargets NAMESPACE tearcloth:: DESTINATION ${_tc_cmake_dir})
+configure_package_config_file(cmake/tearclothConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/tearclothConfig.cmake
+  INSTALL_DESTINATION ${_tc_cmake_dir})
+# 1.x hosts work with any later 1.y library (struct_size keeps old structs valid)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tearclothConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tearclothConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/tearclothConfigVersion.cmake
+  DESTINATION ${_tc_cmake_dir})
 
 # ---------------------------------------------------------------- header-only deps
 find_path(TC_STB_DIR stb_image_write.h PATHS ${TC_DEPS_DIR}/stb /usr/include/stb NO_DEFAULT_PATH)

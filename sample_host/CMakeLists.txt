@@ -1,5 +1,20 @@
 # tearcloth_sample: a curtain pinned at two corners, stepped, timed, and
-# written out as OBJ and PNG. Uses only the public header tearcloth.h.
+# written out as OBJ and PNG. Uses only the public header tearcloth.h, so it
+# also builds on its own against an installed plugin:
+#   cmake -S sample_host -B build-sample -DCMAKE_PREFIX_PATH=<prefix>
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  cmake_minimum_required(VERSION 3.20)
+  project(tearcloth_samples LANGUAGES CXX)
+  set(CMAKE_CXX_STANDARD 17)
+  set(CMAKE_CXX_STANDARD_REQUIRED ON)
+  find_package(tearcloth 1.4 CONFIG REQUIRED)
+  set(TC_DEPS_DIR "" CACHE PATH "Optional folder with header-only dependencies")
+  find_path(TC_STB_DIR stb_image_write.h PATHS ${TC_DEPS_DIR}/stb /usr/include/stb NO_DEFAULT_PATH)
+  find_path(TC_TINYOBJ_DIR tiny_obj_loader.h PATHS ${TC_DEPS_DIR} /usr/include NO_DEFAULT_PATH)
+  get_filename_component(_tc_root ${CMAKE_CURRENT_SOURCE_DIR}/.. ABSOLUTE)
+else()
+  set(_tc_root ${PROJECT_SOURCE_DIR})
+endif()
 find_path(TC_CLI11_DIR CLI/CLI.hpp PATHS ${TC_DEPS_DIR} /usr/include NO_DEFAULT_PATH)
 
 set(_tc_sample_missing "")
@@ -23,16 +38,16 @@ target_include_directories(tc_sample_support PUBLIC
   ${CMAKE_CURRENT_SOURCE_DIR} ${TC_STB_DIR} ${TC_TINYOBJ_DIR} ${TC_CLI11_DIR})
 
 add_executable(tearcloth_sample main.cpp)
-target_link_libraries(tearcloth_sample PRIVATE tearcloth tc_sample_support)
+target_link_libraries(tearcloth_sample PRIVATE tearcloth::tearcloth tc_sample_support)
 
 # The paper's scene 16: a hanging cloth cut in six directions, as a picture.
 add_executable(tearcloth_scene16 scene16.cpp)
-target_link_libraries(tearcloth_scene16 PRIVATE tearcloth tc_sample_support)
-get_filename_component(_tc_scenes ${PROJECT_SOURCE_DIR}/../shared/scenes ABSOLUTE)
+target_link_libraries(tearcloth_scene16 PRIVATE tearcloth::tearcloth tc_sample_support)
+get_filename_component(_tc_scenes ${_tc_root}/../shared/scenes ABSOLUTE)
 target_compile_definitions(tearcloth_scene16 PRIVATE TC_SAMPLE_SCENES_DIR="${_tc_scenes}")
 # The default scene, if the shared scenes sit next to the source tree.
 target_compile_definitions(tearcloth_sample PRIVATE
-  TC_SAMPLE_DEFAULT_SCENE="${PROJECT_SOURCE_DIR}/../shared/scenes/cloth_9022.obj")
+  TC_SAMPLE_DEFAULT_SCENE="${_tc_scenes}/cloth_9022.obj")
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(tearcloth_sample PRIVATE -Wall -Wextra)
 endif()

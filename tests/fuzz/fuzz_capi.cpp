@@ -136,7 +136,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     if (tc_cloth_create_grid(ctx, &d, &g, &c) != TC_OK) violation("a default grid was refused");
     for (int call = 0; call < 64 && !in.done(); ++call) {
         const State before = read_state(c);
-        const uint8_t op = in.u8() % 12;
+        const uint8_t op = in.u8() % 14;
         const uint32_t vertex = in.u32() % (before.vertices + 2);  // sometimes out of range
         uint32_t out = 0;
         bool is_cut = false;
@@ -191,6 +191,36 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 nd.substeps = in.u8() % 20;
                 nd.tear_strain = in.f32(2.0f);
                 s = tc_cloth_set_desc(c, &nd);
+                break;
+            }
+            case 9: {  // several pins at once, sometimes a repeat or one out of range
+                const uint32_t n = in.u8() % 5;
+                uint32_t vs[4];
+                float ts[12];
+                for (uint32_t k = 0; k < n; ++k) vs[k] = in.u32() % (before.vertices + 1);
+                for (float& t : ts) t = in.f32();
+                s = tc_cloth_set_pins(c, vs, ts, n);
+                break;
+            }
+            case 10: {  // the one-call read must agree with the single reads
+                const uint32_t cap = before.vertices ? before.vertices + (in.u8() % 3) - 1 : 0;
+                std::vector<float> x(3 * size_t(cap) + 3), uv(2 * size_t(cap) + 2), n(3 * size_t(cap) + 3);
+                std::vector<uint32_t> idx(before.idx.size() + 3);
+                tc_mesh_buffers b;
+                tc_mesh_buffers_init(&b, sizeof b);
+                b.vertex_capacity = cap;
+                b.index_capacity = uint32_t(before.idx.size());
+                b.positions_xyz = x.data();
+                b.uvs = uv.data();
+                b.normals_xyz = (in.u8() & 1) ? n.data() : nullptr;
+                b.indices = idx.data();
+                uint32_t nv = 0, ni = 0;
+                s = tc_cloth_read_mesh(c, &b, &nv, &ni, nullptr);
+                if (nv != before.vertices || ni != before.idx.size()) violation("read_mesh gave other counts");
+                if (s == TC_OK && before.vertices &&
+                    (std::memcmp(x.data(), before.x.data(), before.x.size() * sizeof(float)) ||
+                     std::memcmp(idx.data(), before.idx.data(), before.idx.size() * sizeof(uint32_t))))
+                    violation("read_mesh disagrees with the single reads");
                 break;
             }
             default: s = tc_cloth_step(c, in.f32(0.05f)); break;
