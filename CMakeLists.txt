@@ -93,7 +93,10 @@ endif()
 if(TC_HAVE_CUDA)
   find_package(CUDAToolkit REQUIRED)
   target_compile_options(tearcloth_objects PRIVATE
-    $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --fmad=false -Xcompiler=-fvisibility=hidden,-ffp-contract=off>)
+    $<$<COMPILE_LANGUAGE:CUDA>:--extended-lambda --fmad=false>
+    # the host compiler's half of the same rules, in its own dialect (MSVC:
+    # /fp:precise, the default, contracts nothing and hides what is not exported)
+    $<$<AND:$<COMPILE_LANGUAGE:CUDA>,$<NOT:$<CXX_COMPILER_ID:MSVC>>>:-Xcompiler=-fvisibility=hidden,-ffp-contract=off>)
   target_link_libraries(tearcloth_objects PUBLIC CUDA::cudart_static)
   target_compile_definitions(tearcloth_objects PUBLIC TC_HAVE_CUDA=1)
 endif()
@@ -110,6 +113,11 @@ endif()
 set_target_properties(tearcloth PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
   LINKER_LANGUAGE CXX)
+if(WIN32)
+  # tearcloth.dll, the name DllImport("tearcloth") and LoadLibrary look for
+  # (MinGW would call it libtearcloth.dll)
+  set_target_properties(tearcloth PROPERTIES PREFIX "" IMPORT_PREFIX "")
+endif()
 if(UNIX AND NOT APPLE)
   # Only tc_* leaves the library, also from the template code that the CUDA
   # host compiler instantiates with default visibility.
