@@ -4,7 +4,7 @@
 #   cmake -S sample_host -B build-sample -DCMAKE_PREFIX_PATH=<prefix>
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
   cmake_minimum_required(VERSION 3.20)
-  project(tearcloth_samples LANGUAGES CXX)
+  project(tearcloth_samples LANGUAGES C CXX)
   set(CMAKE_CXX_STANDARD 17)
   set(CMAKE_CXX_STANDARD_REQUIRED ON)
   find_package(tearcloth 1.4 CONFIG REQUIRED)
@@ -51,3 +51,16 @@ target_compile_definitions(tearcloth_sample PRIVATE
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(tearcloth_sample PRIVATE -Wall -Wextra)
 endif()
+
+# The getting-started program (docs/getting-started-c.md): C99, the public
+# header only. Its run is a test: the dragged knife must leave two pieces.
+add_executable(tearcloth_hello hello.c)
+set_source_files_properties(hello.c PROPERTIES LANGUAGE C)
+set_target_properties(tearcloth_hello PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_link_libraries(tearcloth_hello PRIVATE tearcloth::tearcloth)
+if(CMAKE_C_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(tearcloth_hello PRIVATE -Wall -Wextra -pedantic)
+endif()
+# OBJ to PNG, for the docs' pictures
+add_executable(tearcloth_render_obj render_obj.cpp)
+target_link_libraries(tearcloth_render_obj PRIVATE tc_sample_support)

@@ -42,3 +42,9 @@ endif()
 if(TARGET tearcloth_soak AND EXISTS ${TC_SCENES_DIR}/cloth_2822.obj)
   add_test(NAME soak_small COMMAND tearcloth_soak --scene ${TC_SCENES_DIR}/cloth_2822.obj --frames 300 --threads 2)
 endif()
+
+# The getting-started program: a knife dragged a segment a frame parts a
+# hanging cloth in two (sample_host/hello.c exits 1 otherwise).
+if(TARGET tearcloth_hello)
+  add_test(NAME hello_c COMMAND tearcloth_hello ${CMAKE_BINARY_DIR}/hello.obj)
+endif()
