@@ -52,7 +52,7 @@ TC_API tc_status tc_cloth_read_temperatures(const tc_cloth* cloth, float* out, u
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out);
-        if (tc_status s = check_capacity(capacity_vertices, co->impl->vertex_count(), __func__, "vertices"))
+        if (tc_status s = check_capacity(capacity_vertices, co->impl->vertex_count(), current_function(), "vertices"))
             return s;
         co->impl->read_temperatures(out);
         return TC_OK;

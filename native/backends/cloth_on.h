@@ -238,25 +238,42 @@ public:
         ex_.stamp(13);
         heat_seconds_ = ex_.seconds(12, 13);
     }
-    // The tethers of the current pins and topology, rebuilt after either
-    // changed; null when the cloth has none.
+    // The tethers of the current pins and topology: rebuilt when the pins
+    // or the rest lengths changed, repaired after cuts and tears; null when
+    // the cloth has none.
     const Tethers* tethers() {
         tether_seconds_ = 0;
         if (sp_.tether_scale <= 0.0f) return nullptr;
-        if (tethers_dirty_) {
+        if (tethers_dirty_ || tethers_cut_) {
             ex_.stamp(16);
-            tethers_on_ = ex_.reduce_max(st_.pinned.data(), st_.vertex_count) != 0;
-            if (tethers_on_) tethers_ = build_tethers(ex_, st_);
-            tethers_dirty_ = false;
+            if (tethers_dirty_) {
+                tethers_on_ = ex_.reduce_max(st_.pinned.data(), st_.vertex_count) != 0;
+                if (tethers_on_) tethers_ = build_tethers(ex_, st_);
+            } else if (tethers_on_) {
+                tethers_ = repair_tethers(ex_, st_, tethers_, tethers_kept_ids_);
+            }
+            tethers_dirty_ = tethers_cut_ = false;
             ++version_;
             ex_.stamp(17);
             tether_seconds_ = ex_.seconds(16, 17);
         }
         return tethers_on_ ? &tethers_ : nullptr;
     }
+    // A cut or tear kept the ids of the first kept_ids vertices: the next
+    // step repairs the tethers from the ones before it (from the first such
+    // change when several come between steps).
+    void tethers_cut(uint32_t kept_ids) {
+        if (!tether_repair_) {
+            tethers_dirty_ = true;
+            return;
+        }
+        if (!tethers_cut_) tethers_kept_ids_ = kept_ids;
+        tethers_cut_ = true;
+    }
 
     uint32_t melts() const override { return melts_; }
     double last_tether_seconds() const override { return tether_seconds_; }
+    void set_tether_repair(bool on) override { tether_repair_ = on; }
     double last_heat_seconds() const override { return heat_seconds_; }
 
     void set_heat_sources(const std::vector<HeatSource>& world) override {
@@ -302,12 +319,13 @@ public:
                 if (from < 0) refused_start_ = knife.given.front();
                 continue;
             }
+            const uint32_t kept_ids = st_.vertex_count;
             st_ = std::move(r.state);
             tips_.record(pair, knife.start_vertex == kNone, vec3{0, 0, 0}, true, vec3{0, 0, 0}, TipSpace::tear);
             tear_budget_ -= step;
             ++version_;
             ++tears_;
-            tethers_dirty_ = true;
+            tethers_cut(kept_ids);
         }
     }
     // The crack tip loaded most past tear_strain, as a knife from its vertex
@@ -473,6 +491,7 @@ public:
             return 0;
         }
         tips_.drop_held();
+        const uint32_t kept_ids = st_.vertex_count;
         st_ = std::move(r.state);  // the commit: the old state is released only now
         for (int end = 0; end < 2; ++end)
             if (from[end] >= 0) tips_.consume(from[end]);
@@ -480,7 +499,7 @@ public:
         ++cuts_;
         faces_cut_total_ += r.faces_cut;
         ++version_;
-        tethers_dirty_ = true;
+        tethers_cut(kept_ids);
         return r.faces_cut;
     }
     const CutTimings& last_cut_timings() const override { return timings_; }
@@ -511,7 +530,7 @@ public:
         s.mass = st_.con.mass.to_vector();
         s.temperature = st_.temperature.to_vector();
         s.shrink = st_.shrink.to_vector();
-        if (tethers_on_ && !tethers_dirty_) {
+        if (tethers_on_ && !tethers_dirty_ && !tethers_cut_) {
             s.tether_anchor = tethers_.anchor.to_vector();
             s.tether_length = tethers_.length.to_vector();
         }
@@ -603,6 +622,8 @@ private:
     bool heat_on_ = false;
     Tethers tethers_;
     bool tethers_dirty_ = true, tethers_on_ = false;
+    bool tethers_cut_ = false, tether_repair_ = true;  // see tethers_cut()
+    uint32_t tethers_kept_ids_ = 0;
     double tether_seconds_ = 0;
     uint32_t melts_ = 0;
     double heat_seconds_ = 0;

@@ -85,6 +85,9 @@ public:
     virtual double last_heat_seconds() const = 0;
     // Seconds the last step spent rebuilding tethers (0 if it did not).
     virtual double last_tether_seconds() const = 0;
+    // Whether cuts and tears repair the tethers (the default) or rebuild
+    // them; both give the same arrays, so this is for tests and the bench.
+    virtual void set_tether_repair(bool on) = 0;
 
     // Read-back into host buffers of vertex_count() (or 3 * face_count()) entries.
     virtual void read_positions(vec3* out) const = 0;

@@ -9,47 +9,39 @@
 //
 // build_tethers: multi-source shortest paths (Bellman-Ford as Jacobi sweeps
 //   over each vertex's corners, double-buffered, so the result does not
-//   depend on thread order), redone when pins or the topology change.
-// In:  ClothState (rest, pinned, faces, corners). Out: #V anchor vertex
-//   (kNone: untethered), #V path length.
+//   depend on thread order), when the pins change.
+// repair_tethers: the same result after cuts and tears, from the paths
+//   before them: only the paths the cut broke are found again.
+// Each vertex keeps the lexicographically least (length, anchor, parent)
+// over its neighbours, so the paths are unique and both give the same
+// arrays bit for bit.
+// In:  ClothState (rest, shrink, pinned, faces, corners). Out: #V anchor
+//   vertex (kNone: untethered), #V path length, #V parent (the neighbour the
+//   path comes through; the vertex itself at a pin).
 #pragma once
 
 #include "core/cloth_state.h"
+#include "exec/atomics.h"
 
 namespace tc {
 
 struct Tethers {
     Array<uint32_t> anchor;  // #V nearest pinned vertex along the mesh, or kNone
     Array<float> length;     // #V that path's rest length
+    Array<uint32_t> parent;  // #V the path's last step: the neighbour it comes from
 };
 
+namespace tethers_detail {
+
+// Rest length of each face's edge from corner k to corners k + 1 and k + 2,
+// as heat has shrunk it (the mean of its ends' factors): #F by 6.
 template <class Ex>
-Tethers build_tethers(Ex& ex, const ClothState& st) {
-    Memory& mem = ex.memory();
-    const uint32_t V = st.vertex_count;
-    Tethers t;
-    t.anchor = Array<uint32_t>(mem, V);
-    t.length = Array<float>(mem, V);
-    if (V == 0) return t;
-    Array<uint32_t> anchor_b(mem, V), changed_a(mem, V), changed_b(mem, V);
-    Array<float> length_b(mem, V), corner_len(mem, 6 * size_t(st.face_count));
-    const uint32_t* pinned = st.pinned.data();
-    uint32_t* a0 = t.anchor.data();
-    float* l0 = t.length.data();
-    uint32_t* c0 = changed_a.data();
-    ex.for_each(V, [=] TC_HD(uint32_t v) {
-        a0[v] = pinned[v] ? v : kNone;
-        l0[v] = 0.0f;
-        c0[v] = pinned[v];  // the sources start the first wave
-    });
+Array<float> corner_lengths(Ex& ex, const ClothState& st) {
+    Array<float> corner_len(ex.memory(), 6 * size_t(st.face_count));
     const vec3* X = st.rest.data();
     const uint32_t* faces = st.faces.data();
-    const uint32_t* coff = st.topo.corner_offsets.data();
-    const uint32_t* corners = st.topo.corners.data();
-    // rest length of each face's edge from corner k to corners k+1 and k+2,
-    // as heat has shrunk it (the mean of its ends' factors)
-    float* cl = corner_len.data();
     const float* S = st.shrink.data();
+    float* cl = corner_len.data();
     ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
         for (uint32_t k = 0; k < 3; ++k)
             for (uint32_t j = 1; j < 3; ++j) {
@@ -57,56 +49,219 @@ Tethers build_tethers(Ex& ex, const ClothState& st) {
                 cl[6 * f + 2 * k + (j - 1)] = length(X[b] - X[a]) * (0.5f * (S[a] + S[b]));
             }
     });
-    // Ping-pong between (anchor, length, changed) and the _b copies. A sweep
-    // can only shorten paths, and a vertex none of whose neighbours changed
-    // in the last sweep would find what it has: it is skipped. The wave ends
-    // when a sweep changes nothing.
-    uint32_t* as[2] = {t.anchor.data(), anchor_b.data()};
-    float* ls[2] = {t.length.data(), length_b.data()};
-    uint32_t* cs[2] = {changed_a.data(), changed_b.data()};
-    uint32_t cur = 0;
-    for (uint32_t sweep = 0; sweep < V + 1; ++sweep) {
-        const uint32_t* ain = as[cur];
-        const float* lin = ls[cur];
-        const uint32_t* cin = cs[cur];
-        uint32_t* aout = as[cur ^ 1u];
-        float* lout = ls[cur ^ 1u];
-        uint32_t* cout = cs[cur ^ 1u];
+    return corner_len;
+}
+
+// Sweeps from t (upper bounds, each realised by a path) until no vertex
+// improves. Each sweep looks only at a worklist: the neighbours of the
+// vertices the last sweep improved (the first looks at every vertex), so a
+// repair costs what the cut broke, not the cloth's size. A sweep reads the
+// old values and writes the new ones in a second pass (Jacobi), so that the
+// list's order, which the atomics make, changes nothing.
+template <class Ex>
+void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
+    Memory& mem = ex.memory();
+    const uint32_t V = st.vertex_count;
+    Array<uint32_t> list_a(mem, V), list_b(mem, V), mark(mem, V), counts(mem, 2), new_a(mem, V), new_p(mem, V),
+        improved(mem, V);
+    Array<float> new_l(mem, V);
+    mark.set_zero();
+    const uint32_t* faces = st.faces.data();
+    const uint32_t* coff = st.topo.corner_offsets.data();
+    const uint32_t* corners = st.topo.corners.data();
+    const uint32_t* pinned = st.pinned.data();
+    uint32_t* A = t.anchor.data();
+    float* L = t.length.data();
+    uint32_t* P = t.parent.data();
+    uint32_t* na = new_a.data();
+    float* nl = new_l.data();
+    uint32_t* np = new_p.data();
+    uint32_t* imp = improved.data();
+    uint32_t* mk = mark.data();
+    uint32_t* cnt = counts.data();  // [0] this sweep's list, [1] the next one's
+    uint32_t* lists[2] = {list_a.data(), list_b.data()};
+    {
+        uint32_t* l0 = lists[0];
         ex.for_each(V, [=] TC_HD(uint32_t v) {
-            uint32_t best_a = ain[v];
-            float best_l = lin[v];
-            bool near_change = false;
-            for (uint32_t i = coff[v]; i < coff[v + 1] && !near_change; ++i) {
-                const uint32_t c = corners[i], f = c / 3, k = c % 3;
-                near_change = cin[faces[3 * f + (k + 1) % 3]] | cin[faces[3 * f + (k + 2) % 3]];
+            l0[v] = v;
+            if (v == 0) {
+                cnt[0] = V;
+                cnt[1] = 0;
             }
-            if (near_change)
+        });
+    }
+    // the list's length lives in the backend's memory: the CPU reads it for
+    // free, a GPU launches over every vertex and its threads past the end
+    // return, and the host looks every 16 sweeps (one sync)
+    uint32_t n = V;
+    for (uint32_t sweep = 0; sweep < V + 1; ++sweep) {
+        const uint32_t* list = lists[sweep & 1u];
+        uint32_t* next = lists[(sweep & 1u) ^ 1u];
+        ex.for_each(n, [=] TC_HD(uint32_t k) {
+            if (k >= cnt[0]) return;
+            const uint32_t v = list[k];
+            mk[v] = 0u;  // listed once; it may be listed again for the next sweep
+            uint32_t best_a = A[v], best_p = P[v];
+            float best_l = L[v];
+            if (!pinned[v])
                 for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
-                    const uint32_t c = corners[i], f = c / 3, k = c % 3;
+                    const uint32_t c = corners[i], f = c / 3, kk = c % 3;
                     for (uint32_t j = 1; j < 3; ++j) {
-                        const uint32_t u = faces[3 * f + (k + j) % 3];
-                        if (ain[u] == kNone) continue;
-                        const float l = lin[u] + cl[6 * f + 2 * k + (j - 1)];
-                        if (best_a == kNone || l < best_l) {
-                            best_a = ain[u];
+                        const uint32_t u = faces[3 * f + (kk + j) % 3], au = A[u];
+                        if (au == kNone) continue;
+                        const float l = L[u] + cl[6 * f + 2 * kk + (j - 1)];
+                        // the least (length, anchor, parent): one answer whatever the order
+                        if (best_a == kNone || l < best_l ||
+                            (l == best_l && (au < best_a || (au == best_a && u < best_p)))) {
+                            best_a = au;
                             best_l = l;
+                            best_p = u;
                         }
                     }
                 }
-            cout[v] = (best_a != ain[v] || best_l != lin[v]) ? 1u : 0u;
-            aout[v] = best_a;
-            lout[v] = best_l;
+            imp[k] = (best_a != A[v] || best_l != L[v] || best_p != P[v]) ? 1u : 0u;
+            na[k] = best_a;
+            nl[k] = best_l;
+            np[k] = best_p;
+        });
+        ex.for_each(n, [=] TC_HD(uint32_t k) {
+            if (k >= cnt[0] || !imp[k]) return;
+            const uint32_t v = list[k];
+            A[v] = na[k];
+            L[v] = nl[k];
+            P[v] = np[k];
+        });
+        ex.for_each(n, [=] TC_HD(uint32_t k) {
+            if (k >= cnt[0] || !imp[k]) return;
+            const uint32_t v = list[k];
+            for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
+                const uint32_t c = corners[i], f = c / 3, kk = c % 3;
+                for (uint32_t j = 1; j < 3; ++j) {
+                    const uint32_t u = faces[3 * f + (kk + j) % 3];
+                    if (!pinned[u] && atomic_or(&mk[u], 1u) == 0u) next[atomic_add(&cnt[1], 1u)] = u;
+                }
+            }
+        });
+        ex.for_each(1, [=] TC_HD(uint32_t) {
+            cnt[0] = cnt[1];
+            cnt[1] = 0u;
+        });
+        if (!Ex::is_device) {
+            n = ex.read(cnt);
+            if (n == 0) break;
+        } else if ((sweep % 16u) == 15u && ex.read(cnt) == 0) {
+            break;
+        }
+    }
+}
+
+inline Tethers allocate(Memory& mem, uint32_t V) {
+    Tethers t;
+    t.anchor = Array<uint32_t>(mem, V);
+    t.length = Array<float>(mem, V);
+    t.parent = Array<uint32_t>(mem, V);
+    return t;
+}
+
+}  // namespace tethers_detail
+
+template <class Ex>
+Tethers build_tethers(Ex& ex, const ClothState& st) {
+    const uint32_t V = st.vertex_count;
+    Tethers t = tethers_detail::allocate(ex.memory(), V);
+    if (V == 0) return t;
+    const uint32_t* pinned = st.pinned.data();
+    uint32_t* a0 = t.anchor.data();
+    float* l0 = t.length.data();
+    uint32_t* p0 = t.parent.data();
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        a0[v] = pinned[v] ? v : kNone;
+        l0[v] = 0.0f;
+        p0[v] = pinned[v] ? v : kNone;
+    });
+    const Array<float> cl = tethers_detail::corner_lengths(ex, st);
+    tethers_detail::relax(ex, st, cl.data(), t);
+    return t;
+}
+
+// After cuts and tears that kept the ids of the first old_count vertices
+// (they append vertices, never renumber) and the pins: old are the tethers
+// before them. A path whose last step is no longer an edge of the same
+// length (cut, flipped, a node moved) is broken, and so is every path that
+// runs through it (found by pointer jumping up the parents, log2 V rounds);
+// the rest still exist unchanged, so they bound the new lengths from above
+// and the sweeps only shorten them. Vertices whose paths broke start
+// untethered and find their new path from their neighbours.
+template <class Ex>
+Tethers repair_tethers(Ex& ex, const ClothState& st, const Tethers& old, uint32_t old_count) {
+    Memory& mem = ex.memory();
+    const uint32_t V = st.vertex_count;
+    Tethers t = tethers_detail::allocate(mem, V);
+    if (V == 0) return t;
+    const Array<float> cla = tethers_detail::corner_lengths(ex, st);
+    const float* cl = cla.data();
+    const uint32_t* faces = st.faces.data();
+    const uint32_t* coff = st.topo.corner_offsets.data();
+    const uint32_t* corners = st.topo.corners.data();
+    const uint32_t* pinned = st.pinned.data();
+    const uint32_t* oa = old.anchor.data();
+    const float* ol = old.length.data();
+    const uint32_t* op = old.parent.data();
+
+    // broken[v]: v's own last step is gone; up[v]: the vertex the jump reaches
+    Array<uint32_t> broken_a(mem, V), broken_b(mem, V), up_a(mem, V), up_b(mem, V);
+    uint32_t* b0 = broken_a.data();
+    uint32_t* u0 = up_a.data();
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        if (v >= old_count) {  // a vertex the cut made: no path yet
+            b0[v] = 1u;
+            u0[v] = v;
+            return;
+        }
+        const uint32_t p = op[v];
+        u0[v] = (p == kNone || p == v) ? v : p;
+        if (p == kNone || p == v) {
+            b0[v] = 0u;  // untethered stays so (cuts never join pieces); pins stay roots
+            return;
+        }
+        bool kept = false;
+        for (uint32_t i = coff[v]; i < coff[v + 1] && !kept; ++i) {
+            const uint32_t c = corners[i], f = c / 3, k = c % 3;
+            for (uint32_t j = 1; j < 3; ++j)
+                if (faces[3 * f + (k + j) % 3] == p && ol[p] + cl[6 * f + 2 * k + (j - 1)] == ol[v]) kept = true;
+        }
+        b0[v] = kept ? 0u : 1u;
+    });
+    uint32_t rounds = 1;
+    while ((1ull << rounds) < uint64_t(old_count) + 1) ++rounds;
+    uint32_t* bs[2] = {broken_a.data(), broken_b.data()};
+    uint32_t* us[2] = {up_a.data(), up_b.data()};
+    uint32_t cur = 0;
+    for (uint32_t r = 0; r <= rounds; ++r) {
+        const uint32_t* bin = bs[cur];
+        const uint32_t* uin = us[cur];
+        uint32_t* bout = bs[cur ^ 1u];
+        uint32_t* uout = us[cur ^ 1u];
+        ex.for_each(V, [=] TC_HD(uint32_t v) {
+            const uint32_t u = uin[v];
+            bout[v] = bin[v] | bin[u];
+            uout[v] = uin[u];
         });
         cur ^= 1u;
-        // on the CPU a check is a loop; on the GPU a host sync, so there
-        // only every 16 sweeps (a wave runs hundreds on a large cloth)
-        const bool check = !Ex::is_device || (sweep % 16u) == 15u || sweep == V;
-        if (check && ex.reduce_max(cs[cur], V) == 0) break;
     }
-    if (cur != 0) {
-        t.anchor.copy_from(anchor_b, V);
-        t.length.copy_from(length_b, V);
-    }
+    const uint32_t* broken = bs[cur];
+
+    uint32_t* a0 = t.anchor.data();
+    float* l0 = t.length.data();
+    uint32_t* p0 = t.parent.data();
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        const bool keep = v < old_count && !broken[v];
+        a0[v] = keep ? oa[v] : (pinned[v] ? v : kNone);  // a pin's copy is a pin
+        l0[v] = keep ? ol[v] : 0.0f;
+        p0[v] = keep ? op[v] : (pinned[v] ? v : kNone);
+    });
+    // the first sweep looks everywhere: a flip may have made a shorter path
+    tethers_detail::relax(ex, st, cl, t);
     return t;
 }
 
