@@ -159,6 +159,7 @@ endif()
 if(TC_BUILD_PYTHON)
   add_subdirectory(bindings/python)
 endif()
+add_subdirectory(bindings/csharp)  # skipped where Mono is missing
 if(TC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -6,7 +6,8 @@ set -euo pipefail
 apt_packages=(cmake ninja-build g++ pkg-config
   libeigen3-dev libgtest-dev googletest catch2
   libtinyobjloader-dev libstb-dev libcli11-dev nlohmann-json3-dev
-  python3-dev python3-pip)
+  python3-dev python3-pip
+  mono-mcs mono-runtime)  # the C# binding and its test
 missing=()
 for p in "${apt_packages[@]}"; do
   dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p")
