@@ -15,7 +15,8 @@
 
 #include "bench_scenes.h"
 #include "bench_stats.h"
-#include "core/cloth.h"
+#include "backends/cloth.h"
+#include "tearcloth.h"
 #include "core/error.h"
 
 using nlohmann::json;
@@ -399,7 +400,7 @@ int main(int argc, char** argv) {
                           {"results", bench.out}};
         }
     } catch (const tc::Error& e) {
-        std::fprintf(stderr, "tearcloth_bench: %s (%s)\n", e.what(), tc_status_string(e.status()));
+        std::fprintf(stderr, "tearcloth_bench: %s (%s)\n", e.what(), tc_status_string(static_cast<tc_status>(e.status())));
         return 1;
     }
     std::ofstream(opt.json_path) << all.dump(2) << "\n";

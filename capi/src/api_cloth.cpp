@@ -3,6 +3,7 @@
 #include <cstring>
 #include <vector>
 
+#include "topology/validate_mesh.h"
 #include "api_desc.h"
 
 using namespace tc::api;

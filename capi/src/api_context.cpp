@@ -51,7 +51,7 @@ TC_API tc_status tc_context_backend(const tc_context* ctx, tc_backend* out_backe
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CONTEXT(ctx, obj);
         TC_REQUIRE_PTR(out_backend);
-        *out_backend = obj->backend->kind();
+        *out_backend = obj->backend->kind() == tc::BackendKind::cuda ? TC_BACKEND_CUDA : TC_BACKEND_CPU;
         return TC_OK;
     });
 }

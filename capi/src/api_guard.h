@@ -10,7 +10,7 @@
 #include <unordered_set>
 #include <vector>
 
-#include "core/cloth.h"
+#include "backends/cloth.h"
 #include "core/error.h"
 #include "tearcloth.h"
 
@@ -49,13 +49,35 @@ inline tc_status error(tc_status s, const std::string& message) {
 const char* current_function();
 void set_current_function(const char* name);
 
+// The native status as the C API's: the same numbers, checked one by one.
+inline tc_status to_c(tc::Status s) { return static_cast<tc_status>(s); }
+#define TC_SAME_STATUS(c, native) static_assert(c == static_cast<int32_t>(tc::Status::native), #c)
+TC_SAME_STATUS(TC_OK, ok);
+TC_SAME_STATUS(TC_ERROR_NULL_POINTER, null_pointer);
+TC_SAME_STATUS(TC_ERROR_INVALID_HANDLE, invalid_handle);
+TC_SAME_STATUS(TC_ERROR_INVALID_ARGUMENT, invalid_argument);
+TC_SAME_STATUS(TC_ERROR_NON_FINITE, non_finite);
+TC_SAME_STATUS(TC_ERROR_OUT_OF_RANGE, out_of_range);
+TC_SAME_STATUS(TC_ERROR_CAPACITY_TOO_SMALL, capacity_too_small);
+TC_SAME_STATUS(TC_ERROR_STRUCT_SIZE, struct_size);
+TC_SAME_STATUS(TC_ERROR_INVALID_MESH, invalid_mesh);
+TC_SAME_STATUS(TC_ERROR_DEGENERATE_TRIANGLE, degenerate_triangle);
+TC_SAME_STATUS(TC_ERROR_NON_MANIFOLD, non_manifold);
+TC_SAME_STATUS(TC_ERROR_BACKEND_UNAVAILABLE, backend_unavailable);
+TC_SAME_STATUS(TC_ERROR_OUT_OF_MEMORY, out_of_memory);
+TC_SAME_STATUS(TC_ERROR_DIVERGED, diverged);
+TC_SAME_STATUS(TC_ERROR_DEVICE, device);
+TC_SAME_STATUS(TC_ERROR_INTERNAL, internal);
+TC_SAME_STATUS(TC_ERROR_BUDGET, budget);
+#undef TC_SAME_STATUS
+
 template <class F>
 tc_status guarded(const char* function, F&& f) noexcept {
     set_current_function(function);
     try {
         return f();
     } catch (const tc::Error& e) {
-        return error(e.status(), e.what());
+        return error(to_c(e.status()), e.what());
     } catch (const std::bad_alloc&) {
         return error(TC_ERROR_OUT_OF_MEMORY, "host memory ran out");
     } catch (const std::exception& e) {

@@ -35,7 +35,7 @@ public:
         }
         return best;
     }
-    tc_backend kind() const override { return TC_BACKEND_CPU; }
+    BackendKind kind() const override { return BackendKind::cpu; }
     std::string device_name() const override { return "CPU, " + std::to_string(ex_.threads()) + (ex_.threads() == 1 ? " thread" : " threads"); }
     std::unique_ptr<Cloth> create_cloth(const HostMesh& m, const SolverParams& sp, const CutParams& cp) override {
         return std::make_unique<ClothOn<CpuExec>>(ex_, m, sp, cp);

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "exec/cuda_exec.cuh"
-#include "solver/pd_frame_persistent.cuh"  // before cloth_on.h: its frame kernel overload
+#include "backends/pd_frame_persistent.cuh"  // before cloth_on.h: its frame kernel overload
 #include "backends/cloth_on.h"
 
 namespace tc {
@@ -47,7 +47,7 @@ public:
         }
         return best;
     }
-    tc_backend kind() const override { return TC_BACKEND_CUDA; }
+    BackendKind kind() const override { return BackendKind::cuda; }
     std::string device_name() const override { return name_; }
     std::unique_ptr<Cloth> create_cloth(const HostMesh& m, const SolverParams& sp, const CutParams& cp) override {
         ex_.activate();
@@ -74,10 +74,10 @@ std::unique_ptr<Backend> make_cuda_backend(int device) {
     int n = 0;
     if (cudaGetDeviceCount(&n) != cudaSuccess || n == 0) {
         cudaGetLastError();
-        fail(TC_ERROR_BACKEND_UNAVAILABLE, "no usable CUDA device is present");
+        fail(Status::backend_unavailable, "no usable CUDA device is present");
     }
     if (device < 0 || device >= n)
-        fail(TC_ERROR_BACKEND_UNAVAILABLE,
+        fail(Status::backend_unavailable,
              "CUDA device " + std::to_string(device) + " does not exist (" + std::to_string(n) + " present)");
     TC_CUDA(cudaSetDevice(device));
     cudaStream_t s = nullptr;

@@ -1,5 +1,5 @@
 // backend_none.cpp - stands in for the CUDA backend in builds without nvcc.
-#include "core/cloth.h"
+#include "backends/cloth.h"
 #include "core/error.h"
 
 namespace tc {
@@ -7,7 +7,7 @@ namespace tc {
 bool cuda_backend_available() { return false; }
 
 std::unique_ptr<Backend> make_cuda_backend(int) {
-    fail(TC_ERROR_BACKEND_UNAVAILABLE, "this build of tearcloth has no CUDA backend");
+    fail(Status::backend_unavailable, "this build of tearcloth has no CUDA backend");
 }
 
 }  // namespace tc

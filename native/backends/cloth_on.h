@@ -7,7 +7,7 @@
 #include <cmath>
 #include <string>
 
-#include "core/cloth.h"
+#include "backends/cloth.h"
 #include "core/cloth_state.h"
 #include "core/error.h"
 #include "heat/heat_diffusion.h"
@@ -210,7 +210,7 @@ public:
             ClothState out = melt(ex_, st_, sp_, cp_);  // with new constraints for the shrink too
             st_ = std::move(out);
         } catch (const Error& e) {
-            if (e.status() != TC_ERROR_BUDGET) throw;
+            if (e.status() != Status::budget) throw;
             return false;
         }
         ++melts_;
@@ -309,7 +309,7 @@ public:
             try {
                 r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
             } catch (const Error& e) {
-                if (e.status() != TC_ERROR_BUDGET) throw;
+                if (e.status() != Status::budget) throw;
                 break;  // the cloth has all the faces it may have: no more tears
             }
             if (from >= 0) tips_.consume(from);  // run on, or stuck: either way this tip is done
@@ -476,7 +476,7 @@ public:
         const uint32_t pair = tips_.free_pair();
         CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.pair_slots(pair));
         if (r.degenerate)
-            fail(TC_ERROR_DEGENERATE_TRIANGLE,
+            fail(Status::degenerate_triangle,
                  "the cut would leave a triangle of (near) zero rest area, where the knife folds back on itself "
                  "inside a face or meets the cloth twice at one material point; nothing was cut");
         if (r.faces_cut == 0) {

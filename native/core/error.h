@@ -7,19 +7,19 @@
 #include <stdexcept>
 #include <string>
 
-#include "tearcloth.h"
+#include "core/status.h"
 
 namespace tc {
 
 class Error : public std::runtime_error {
 public:
-    Error(tc_status status, const std::string& message) : std::runtime_error(message), status_(status) {}
-    tc_status status() const { return status_; }
+    Error(Status status, const std::string& message) : std::runtime_error(message), status_(status) {}
+    Status status() const { return status_; }
 
 private:
-    tc_status status_;
+    Status status_;
 };
 
-[[noreturn]] inline void fail(tc_status status, const std::string& message) { throw Error(status, message); }
+[[noreturn]] inline void fail(Status status, const std::string& message) { throw Error(status, message); }
 
 }  // namespace tc

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdint>
 
-#include "hd.h"
+#include "core/hd.h"
 
 namespace tc {
 

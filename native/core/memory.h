@@ -17,7 +17,7 @@ public:
     size_t bytes_in_use() const { return in_use_; }
     size_t peak_bytes() const { return peak_; }
     void reset_peak() { peak_ = in_use_; }
-    // Throws tc::Error(TC_ERROR_OUT_OF_MEMORY) when the space is exhausted.
+    // Throws tc::Error(Status::out_of_memory) when the space is exhausted.
     virtual void* allocate(size_t bytes) = 0;
     virtual void deallocate(void* p) noexcept = 0;
     virtual void to_space(void* dst, const void* host_src, size_t bytes) = 0;

@@ -24,7 +24,7 @@ public:
     // Each block carries its size in a 16-byte header, for the accounting.
     void* allocate(size_t bytes) override {
         char* p = static_cast<char*>(std::malloc(bytes + 16));
-        if (!p) fail(TC_ERROR_OUT_OF_MEMORY, "host allocation of " + std::to_string(bytes) + " bytes failed");
+        if (!p) fail(Status::out_of_memory, "host allocation of " + std::to_string(bytes) + " bytes failed");
         std::memcpy(p, &bytes, sizeof(size_t));
         count_alloc(bytes);
         return p + 16;
@@ -111,7 +111,7 @@ public:
             sums[c + 1] = s;
         });
         for (int c = 0; c < chunks; ++c) sums[c + 1] += sums[c];
-        if (sums[chunks] > 0xffffffffull) fail(TC_ERROR_OUT_OF_MEMORY, "element count overflows 32 bits");
+        if (sums[chunks] > 0xffffffffull) fail(Status::out_of_memory, "element count overflows 32 bits");
         run_chunks(chunks, [&](int c) {
             uint32_t b, e;
             range(c, b, e);

@@ -20,7 +20,7 @@ namespace tc {
 inline void cuda_check(cudaError_t e, const char* what) {
     if (e == cudaSuccess) return;
     cudaGetLastError();  // clear a sticky-free error so the next call starts clean
-    const tc_status s = (e == cudaErrorMemoryAllocation) ? TC_ERROR_OUT_OF_MEMORY : TC_ERROR_DEVICE;
+    const Status s = (e == cudaErrorMemoryAllocation) ? Status::out_of_memory : Status::device;
     fail(s, std::string(what) + ": " + cudaGetErrorString(e));
 }
 #define TC_CUDA(call) ::tc::cuda_check((call), #call)
@@ -31,7 +31,7 @@ inline void cuda_check(cudaError_t e, const char* what) {
 // (at most 19 % slack), freed blocks wait in per-size lists and are reused in
 // stream order, which is safe because all work of a backend runs on its one
 // stream. When the device runs out, the cache is released and the allocation
-// tried once more before TC_ERROR_OUT_OF_MEMORY.
+// tried once more before Status::out_of_memory.
 class DeviceMemory final : public Memory {
 public:
     explicit DeviceMemory(cudaStream_t s) : stream_(s) {}
@@ -54,7 +54,7 @@ public:
             }
             if (e != cudaSuccess) {
                 cudaGetLastError();
-                fail(e == cudaErrorMemoryAllocation ? TC_ERROR_OUT_OF_MEMORY : TC_ERROR_DEVICE,
+                fail(e == cudaErrorMemoryAllocation ? Status::out_of_memory : Status::device,
                      "device allocation of " + std::to_string(bytes) + " bytes failed: " + cudaGetErrorString(e));
             }
         }

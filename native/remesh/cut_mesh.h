@@ -10,9 +10,9 @@
 
 #include <cmath>
 
-#include "core/cloth.h"
 #include "core/cloth_state.h"
 #include "core/gather_vertices.h"
+#include "remesh/cut_timings.h"
 #include "remesh/edge_crossings.h"
 #include "remesh/face_cutinfo.h"
 #include "remesh/flip_edges.h"
@@ -155,7 +155,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const uint32_t NV = wm.vertex_count;
     // the nodes the cut opened have copies now: the vertex budget's last word
     if (cp.max_vertices && NV > cp.max_vertices)
-        fail(TC_ERROR_BUDGET, "the cut would give the cloth " + std::to_string(NV) + " vertices, past its max_vertices (" +
+        fail(Status::budget, "the cut would give the cloth " + std::to_string(NV) + " vertices, past its max_vertices (" +
                                   std::to_string(cp.max_vertices) + "); nothing was changed");
     out.vertex_count = NV;
     out.face_count = rm.face_count;

@@ -42,7 +42,7 @@ struct RefineTotals {
 // the backend's memory): the refined vertex of the face CutPoint where the
 // knife starts and where it ends (the lowest where several faces hold one,
 // kNone where none does). max_faces, max_vertices: the budget; a refinement
-// past either throws TC_ERROR_BUDGET before anything is allocated.
+// past either throws Status::budget before anything is allocated.
 template <class Ex>
 RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_t* tips_out = nullptr,
                         const VertexAttributes* attrs = nullptr, uint32_t max_faces = kNone,
@@ -78,10 +78,10 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
     const RefineTotals t = ex.read(tot);
     const uint32_t n_ecp = t.ecp, n_fcp = t.fcp, n_sub = t.sub;
     if (n_sub > max_faces)
-        fail(TC_ERROR_BUDGET, "the cut would give the cloth " + std::to_string(n_sub) + " faces, past its max_faces (" +
+        fail(Status::budget, "the cut would give the cloth " + std::to_string(n_sub) + " faces, past its max_faces (" +
                                   std::to_string(max_faces) + "); nothing was changed");
     if (uint64_t(V) + n_ecp + n_fcp > max_vertices)
-        fail(TC_ERROR_BUDGET, "the cut would give the cloth " + std::to_string(uint64_t(V) + n_ecp + n_fcp) +
+        fail(Status::budget, "the cut would give the cloth " + std::to_string(uint64_t(V) + n_ecp + n_fcp) +
                                   " vertices, past its max_vertices (" + std::to_string(max_vertices) +
                                   "); nothing was changed");
     ex.stamp(10);  // counts and scans done (phase timing, see cut_mesh)

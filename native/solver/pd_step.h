@@ -263,7 +263,7 @@ void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, f
 }
 
 // A frame as one kernel where the backend has one for this cloth (CUDA:
-// solver/pd_frame_persistent.cuh); elsewhere false, and the caller runs the
+// backends/pd_frame_persistent.cuh); elsewhere false, and the caller runs the
 // substeps as launches.
 template <class Ex>
 bool pd_frame_persistent(Ex&, ClothState&, StepScratch&, const SolverParams&, float, uint32_t, Colliders,
@@ -281,7 +281,7 @@ void pd_begin(Ex& ex, ClothState& st, StepScratch& w) {
     w.bad.set_zero();
 }
 
-// After a frame's substeps: throws TC_ERROR_DIVERGED, with the state as it was
+// After a frame's substeps: throws Status::diverged, with the state as it was
 // before the frame, if any vertex was flagged. The one host sync of a step.
 template <class Ex>
 void pd_check(Ex& ex, ClothState& st, StepScratch& w) {
@@ -290,7 +290,7 @@ void pd_check(Ex& ex, ClothState& st, StepScratch& w) {
     st.x.copy_from(w.x_frame, V);
     st.v.copy_from(w.v_frame, V);
     ex.sync();
-    fail(TC_ERROR_DIVERGED, "the step diverged (a position became non-finite or a speed passed max_speed); "
+    fail(Status::diverged, "the step diverged (a position became non-finite or a speed passed max_speed); "
                             "the cloth was restored to its state before the step");
 }
 

@@ -40,7 +40,7 @@ TEST(BackendParity, CpuAndCudaAgree) {
     if (!tc::cuda_backend_available()) GTEST_SKIP() << "no usable CUDA device in this build or machine";
     auto cpu = tc::make_cpu_backend(0);
     auto gpu = tc::make_cuda_backend(0);
-    ASSERT_EQ(gpu->kind(), TC_BACKEND_CUDA);
+    ASSERT_EQ(gpu->kind(), tc::BackendKind::cuda);
     // 24x24 grid hanging in the XZ plane (so that it swings out of plane),
     // pinned at two corners, 60 steps of 1/60 s with default parameters.
     const tc::HostMesh m = tc::make_grid(1.0f, 1.0f, 24, 24, vec3{0, 1, 0}, vec3{1, 0, 0}, vec3{0, 0, 1});
@@ -73,6 +73,6 @@ TEST(BackendParity, TestBackendIsTheRequestedOne) {
     if (test_backend_name() == "cuda" && !tc::cuda_backend_available())
         GTEST_SKIP() << "TC_TEST_BACKEND=cuda but no usable CUDA device";
     auto be = make_test_backend();
-    EXPECT_EQ(be->kind(), test_backend_name() == "cuda" ? TC_BACKEND_CUDA : TC_BACKEND_CPU);
+    EXPECT_EQ(be->kind(), test_backend_name() == "cuda" ? tc::BackendKind::cuda : tc::BackendKind::cpu);
     EXPECT_FALSE(be->device_name().empty());
 }

@@ -334,7 +334,7 @@ TEST(SolverPhysics, DivergenceIsRolledBack) {
             cloth->step(kDt);
         } catch (const tc::Error& e) {
             threw = true;
-            EXPECT_EQ(e.status(), TC_ERROR_DIVERGED) << e.what();
+            EXPECT_EQ(e.status(), tc::Status::diverged) << e.what();
         }
         const tc::ClothSnapshot after = cloth->snapshot();
         if (threw) {
@@ -361,7 +361,7 @@ TEST(SolverPhysics, DivergenceIsRolledBack) {
         try {
             cloth->step(kDt);
         } catch (const tc::Error& e) {
-            ASSERT_EQ(e.status(), TC_ERROR_DIVERGED);
+            ASSERT_EQ(e.status(), tc::Status::diverged);
             expect_same_state(before, cloth->snapshot());
             ++rolled_back;
             cloth->pull(40, vec3{0, 0, 0});

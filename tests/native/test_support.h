@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "core/cloth.h"
+#include "backends/cloth.h"
 #include "core/error.h"
 #include "core/host_mesh.h"
 #include "core/math.h"

@@ -7,6 +7,7 @@
 #include <set>
 #include <utility>
 
+#include "topology/validate_mesh.h"
 #include "core/topology.h"
 #include "exec/cpu_exec.h"
 #include "test_support.h"

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "tearcloth.h"
+#include "topology/validate_mesh.h"
 #include "test_support.h"
 
 using namespace tc_test;
@@ -25,7 +27,7 @@ tc_status status_of(const tc::HostMesh& m) {
         tc::validate_mesh(m);
     } catch (const tc::Error& e) {
         EXPECT_NE(std::string(e.what()), "") << "an error must name the problem";
-        return e.status();
+        return static_cast<tc_status>(e.status());  // the C API reports the same numbers
     }
     return TC_OK;
 }

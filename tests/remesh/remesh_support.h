@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "core/cloth.h"
+#include "backends/cloth.h"
 #include "core/host_mesh.h"
 
 namespace tct {

@@ -2,6 +2,7 @@
 // knives on the deformed cloth, no pop, mass and pins carried across, the
 // solver going on over the new topology; the paper's scene 16 (six cuts at
 // three resolutions) on the irregular scene meshes.
+#include "topology/validate_mesh.h"
 #include "remesh/snap_nodes.h"
 #include "remesh_support.h"
 #include "scene_obj.h"

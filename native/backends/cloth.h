@@ -13,8 +13,8 @@
 #include "core/host_mesh.h"
 #include "core/math.h"
 #include "core/params.h"
+#include "remesh/cut_timings.h"
 #include "remesh/knife.h"
-#include "tearcloth.h"
 
 namespace tc {
 
@@ -29,15 +29,6 @@ struct ClothSnapshot {
     // the tethers in use (empty if none, or not built since the last change)
     std::vector<uint32_t> tether_anchor;
     std::vector<float> tether_length;
-};
-
-// Seconds spent per phase of the last cut (measured with device events on
-// CUDA, the host clock on the CPU), for the benchmark. mapping is the refined
-// mesh's connectivity and the node wedges; rebuild the final topology and
-// constraints.
-struct CutTimings {
-    double crossings = 0, cutinfo = 0, counts_scans = 0, new_nodes = 0, new_faces = 0, mapping = 0,
-           rebuild = 0, total = 0;
 };
 
 class Cloth {
@@ -55,7 +46,7 @@ public:
     virtual const SolverParams& params() const = 0;
     virtual void set_cut_params(const CutParams& p) = 0;
 
-    // Advances by dt; throws TC_ERROR_DIVERGED with the state restored.
+    // Advances by dt; throws Status::diverged with the state restored.
     virtual void step(float dt) = 0;
     // Seconds the last step took (solve only), from device events on CUDA.
     virtual double last_step_seconds() const = 0;
@@ -110,6 +101,8 @@ public:
     virtual ClothSnapshot snapshot() const = 0;
 };
 
+enum class BackendKind { cpu, cuda };
+
 // Counters of a backend, for the benchmark.
 struct BackendStats {
     uint64_t launches = 0;  // kernel launches (CUDA) or parallel passes (CPU)
@@ -124,7 +117,7 @@ public:
     // Measured copy bandwidth of the backend's memory in bytes per second
     // (bytes read plus bytes written), the floor the benchmark compares to.
     virtual double copy_bandwidth() = 0;
-    virtual tc_backend kind() const = 0;
+    virtual BackendKind kind() const = 0;
     virtual std::string device_name() const = 0;
     // The mesh must have passed validate_mesh.
     virtual std::unique_ptr<Cloth> create_cloth(const HostMesh& mesh, const SolverParams& sp,
@@ -132,7 +125,7 @@ public:
 };
 
 std::unique_ptr<Backend> make_cpu_backend(int threads);
-// Throws TC_ERROR_BACKEND_UNAVAILABLE when CUDA is not compiled in or no
+// Throws Status::backend_unavailable when CUDA is not compiled in or no
 // usable device is present.
 std::unique_ptr<Backend> make_cuda_backend(int device);
 bool cuda_backend_available();
