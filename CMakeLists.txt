@@ -1,5 +1,11 @@
 cmake_minimum_required(VERSION 3.25)
-project(tearcloth VERSION 1.4.0 LANGUAGES C CXX)  # the C API version (tearcloth.h)
+# One version: the header's TC_VERSION_* (tc_version(), the library's file name, the package)
+file(STRINGS ${CMAKE_CURRENT_SOURCE_DIR}/capi/include/tearcloth.h _tc_version_lines
+  REGEX "^#define TC_VERSION_(MAJOR|MINOR|PATCH) [0-9]+")
+foreach(_part MAJOR MINOR PATCH)
+  string(REGEX REPLACE ".*TC_VERSION_${_part} ([0-9]+).*" "\\1" _tc_${_part} "${_tc_version_lines}")
+endforeach()
+project(tearcloth VERSION ${_tc_MAJOR}.${_tc_MINOR}.${_tc_PATCH} LANGUAGES C CXX)
 
 # ---------------------------------------------------------------- options
 set(TC_WITH_CUDA AUTO CACHE STRING "Build the CUDA backend: AUTO (when nvcc is found), ON or OFF")

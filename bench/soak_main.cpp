@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     tc_cloth_desc d;
-    tc_cloth_desc_default(&d);
+    tc_cloth_desc_init(&d, sizeof d);
     d.tear_strain = 1.4f;
     tc_cloth* c = nullptr;
     const uint32_t V0 = mesh.vertex_count();

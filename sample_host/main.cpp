@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
 
     // ------------------------------------------------------------ cloth
     tc_cloth_desc desc;
-    tc_cloth_desc_default(&desc);
+    tc_cloth_desc_init(&desc, sizeof desc);
     if (*iter_opt) desc.iterations = iterations;
 
     const bool use_grid = *grid_opt || (!*scene_opt && !std::filesystem::exists(TC_SAMPLE_DEFAULT_SCENE));

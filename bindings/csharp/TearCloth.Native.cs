@@ -61,7 +61,7 @@ namespace TearCloth
             get
             {
                 var d = new ContextDesc();
-                Native.tc_context_desc_default(ref d);
+                Native.tc_context_desc_init(ref d, (uint)Marshal.SizeOf(typeof(ContextDesc)));
                 return d;
             }
         }
@@ -155,7 +155,7 @@ namespace TearCloth
             get
             {
                 var d = new GridDesc();
-                Native.tc_grid_desc_default(ref d);
+                Native.tc_grid_desc_init(ref d, (uint)Marshal.SizeOf(typeof(GridDesc)));
                 return d;
             }
         }
@@ -253,6 +253,13 @@ namespace TearCloth
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern void tc_grid_desc_default(ref GridDesc desc);
+
+        /// <summary>As tc_cloth_desc_init, for the context and grid descs (since 1.4).</summary>
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern void tc_context_desc_init(ref ContextDesc desc, uint structSize);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern void tc_grid_desc_init(ref GridDesc desc, uint structSize);
 
         /// <summary>Fills the first structSize bytes with the defaults and sets
         /// StructSize to what it filled; pass (uint)sizeof(ClothDesc).</summary>

@@ -134,7 +134,7 @@ inline py::dict desc_to_dict(const tc_cloth_desc& d) {
 
 inline tc_cloth_desc default_cloth_desc() {
     tc_cloth_desc d;
-    tc_cloth_desc_default(&d);
+    tc_cloth_desc_init(&d, sizeof d);
     return d;
 }
 

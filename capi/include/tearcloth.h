@@ -123,9 +123,9 @@ typedef struct tc_cloth_desc {
     float friction;           /* [0, 1], tangential velocity kept on contact is 1 - friction; default 0.3 */
     float collision_margin;   /* thickness kept from colliders (m); default 0.005 */
     float max_speed;          /* velocities above this are a divergence (m/s); default 1000 */
-    float cut_snap;           /* a crossing closer than this fraction of its edge to a node
+    float cut_snap;           /* (values below 1e-3 act as 1e-3) a crossing closer than this fraction of its edge to a node
                                  passes through the node; [0, 0.45]; default 0.1 */
-    float cut_face_margin;    /* smallest barycentric coordinate of a CutPoint inside a
+    float cut_face_margin;    /* (values below 0.01 act as 0.01) smallest barycentric coordinate of a CutPoint inside a
                                  face; [0, 0.3]; default 0.1 */
     float tear_strain;        /* a face whose largest principal stretch (current / rest
                                  length) passes this tears through, perpendicular to the
@@ -194,23 +194,30 @@ typedef struct tc_grid_desc {
 /* ---------------------------------------------------------------- library */
 
 TC_API uint32_t tc_version(void); /* (major << 16) | (minor << 8) | patch */
+/* The strings these two return belong to the library: read them, never free
+ * them (an FFI host takes them as a pointer). tc_status_string's live
+ * forever. */
 TC_API const char* tc_status_string(tc_status status);
 /* Message of this thread's last failing call ("" if none). Valid until the
  * next failing call on this thread. */
 TC_API const char* tc_last_error(void);
 
+/* Defaults: tc_X_desc_init(&desc, sizeof desc) fills the first struct_size
+ * bytes of *desc (at most the library's own size) with the defaults and sets
+ * desc->struct_size to what it filled, so that no library writes past the
+ * struct of an older header. The way to fill every desc, from C or any FFI.
+ * Since 1.4 for the context and grid descs. */
+TC_API void tc_context_desc_init(tc_context_desc* desc, uint32_t struct_size);
+TC_API void tc_grid_desc_init(tc_grid_desc* desc, uint32_t struct_size);
+TC_API void tc_cloth_desc_init(tc_cloth_desc* desc, uint32_t struct_size);
+/* The 1.0 entry points, kept for hosts built against them. The context and
+ * grid ones fill the whole struct (it has not grown). tc_cloth_desc_default
+ * fills the 1.0 fields only and sets struct_size to TC_CLOTH_DESC_SIZE_1_0:
+ * the library then defaults every later field and ignores what a host writes
+ * there, so use tc_cloth_desc_init. */
 TC_API void tc_context_desc_default(tc_context_desc* desc);
 TC_API void tc_grid_desc_default(tc_grid_desc* desc);
-/* Fills the first struct_size bytes of *desc (at most the library's own
- * size) with the defaults and sets desc->struct_size to what it filled, so
- * that no library writes past a struct of an older header. */
-TC_API void tc_cloth_desc_init(tc_cloth_desc* desc, uint32_t struct_size);
-/* tc_cloth_desc_default(&desc): the defaults for this header's struct. (The
- * exported function of that name, which hosts built with the 1.0 header call,
- * fills the 1.0 fields only; a host binding the library by symbol, from C# or
- * any FFI, calls tc_cloth_desc_init(&desc, sizeof desc) instead.) */
-TC_API void(tc_cloth_desc_default)(tc_cloth_desc* desc);
-#define tc_cloth_desc_default(desc) tc_cloth_desc_init((desc), (uint32_t)sizeof *(desc))
+TC_API void tc_cloth_desc_default(tc_cloth_desc* desc);
 
 /* ---------------------------------------------------------------- context */
 

@@ -57,7 +57,26 @@ TC_API void tc_cloth_desc_init(tc_cloth_desc* out, uint32_t struct_size) {
 }
 
 // The 1.0 ABI's entry point: its hosts' struct ends at tear_per_step.
-TC_API void(tc_cloth_desc_default)(tc_cloth_desc* d) { tc_cloth_desc_init(d, TC_CLOTH_DESC_SIZE_1_0); }
+TC_API void tc_cloth_desc_default(tc_cloth_desc* d) { tc_cloth_desc_init(d, TC_CLOTH_DESC_SIZE_1_0); }
+
+// The first struct_size bytes of what the 1.0 default writes (these structs
+// have not grown since).
+TC_API void tc_grid_desc_init(tc_grid_desc* g, uint32_t struct_size) {
+    if (!g || struct_size < sizeof(uint32_t)) return;
+    tc_grid_desc full;
+    tc_grid_desc_default(&full);
+    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
+    full.struct_size = n;
+    std::memcpy(g, &full, n);
+}
+TC_API void tc_context_desc_init(tc_context_desc* c, uint32_t struct_size) {
+    if (!c || struct_size < sizeof(uint32_t)) return;
+    tc_context_desc full;
+    tc_context_desc_default(&full);
+    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
+    full.struct_size = n;
+    std::memcpy(c, &full, n);
+}
 
 TC_API void tc_grid_desc_default(tc_grid_desc* g) {
     if (!g) return;

@@ -158,7 +158,7 @@ bool bit_equal(const std::vector<T>& a, const std::vector<T>& b) {
 
 inline tc_cloth_desc cloth_desc() {
     tc_cloth_desc d;
-    tc_cloth_desc_default(&d);
+    tc_cloth_desc_init(&d, sizeof d);
     return d;
 }
 inline tc_cloth_desc no_gravity_desc() {

@@ -47,13 +47,15 @@ int main(void) {
     EXPECT(tc_last_error() != NULL);
 
     tc_context_desc_default(&cd);
-    tc_cloth_desc_default(&d);
+    tc_cloth_desc_init(&d, sizeof d);
     tc_grid_desc_default(&g);
     EXPECT(cd.struct_size == sizeof(tc_context_desc));
     EXPECT(d.struct_size == sizeof(tc_cloth_desc));
     EXPECT(g.struct_size == sizeof(tc_grid_desc));
     tc_context_desc_default(NULL);
-    (tc_cloth_desc_default)(NULL);
+    tc_cloth_desc_default(NULL);
+    tc_context_desc_init(NULL, 0);
+    tc_grid_desc_init(NULL, 0);
     tc_cloth_desc_init(NULL, 0);
     tc_grid_desc_default(NULL);
 

@@ -89,7 +89,7 @@ TEST_CASE("a heat source warms the cloth near it and melts a hole", "[heat]") {
 TEST_CASE("a version 1.0 cloth desc gets the heat defaults", "[heat][struct_size]") {
     Context ctx;
     tc_cloth_desc full;
-    tc_cloth_desc_default(&full);
+    tc_cloth_desc_init(&full, sizeof full);
     CHECK(full.struct_size == sizeof(tc_cloth_desc));
     CHECK(TC_CLOTH_DESC_SIZE_1_0 < sizeof(tc_cloth_desc));
     // a 1.0 host knows nothing past tear_per_step; what lies beyond is garbage
@@ -111,15 +111,15 @@ TEST_CASE("the 1.0 defaults function writes no byte past the 1.0 struct", "[desc
     // on its smaller struct: nothing past it may change
     alignas(8) unsigned char buf[sizeof(tc_cloth_desc) + 8];
     std::memset(buf, 0xab, sizeof buf);
-    (tc_cloth_desc_default)(reinterpret_cast<tc_cloth_desc*>(buf));
+    tc_cloth_desc_default(reinterpret_cast<tc_cloth_desc*>(buf));
     for (size_t i = TC_CLOTH_DESC_SIZE_1_0; i < sizeof buf; ++i) REQUIRE(buf[i] == 0xab);
     tc_cloth_desc d;
     std::memcpy(&d, buf, TC_CLOTH_DESC_SIZE_1_0);
     CHECK(d.struct_size == TC_CLOTH_DESC_SIZE_1_0);
     CHECK(d.density == 0.2f);
-    // this header's macro fills the whole struct, and tc_cloth_desc_init no more than asked
+    // tc_cloth_desc_init fills the whole struct when asked, and no more than asked
     std::memset(buf, 0xab, sizeof buf);
-    tc_cloth_desc_default(reinterpret_cast<tc_cloth_desc*>(buf));
+    tc_cloth_desc_init(reinterpret_cast<tc_cloth_desc*>(buf), sizeof(tc_cloth_desc));
     for (size_t i = sizeof(tc_cloth_desc); i < sizeof buf; ++i) REQUIRE(buf[i] == 0xab);
     std::memcpy(&d, buf, sizeof d);
     CHECK(d.struct_size == sizeof(tc_cloth_desc));

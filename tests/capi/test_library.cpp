@@ -125,10 +125,10 @@ TEST_CASE("tc_context_desc_default", "[defaults]") {
     tc_context_desc_default(nullptr);  // must not crash
 }
 
-TEST_CASE("tc_cloth_desc_default", "[defaults]") {
+TEST_CASE("tc_cloth_desc_init", "[defaults]") {
     tc_cloth_desc d;
     fill_garbage(d);
-    tc_cloth_desc_default(&d);
+    tc_cloth_desc_init(&d, sizeof d);
     CHECK(d.struct_size == sizeof(tc_cloth_desc));
     // sane
     CHECK(d.density > 0.0f);
@@ -174,8 +174,44 @@ TEST_CASE("tc_cloth_desc_default", "[defaults]") {
     CHECK(d.max_speed == Approx(1000.0f));
     CHECK(d.cut_snap == Approx(0.1f));
     CHECK(d.cut_face_margin == Approx(0.1f));
-    (tc_cloth_desc_default)(nullptr);  // must not crash
+    CHECK(d.tear_speed == Approx(3.0f));
+    CHECK(d.max_faces == 0u);
+    CHECK(d.max_vertices == 0u);
+    tc_cloth_desc_default(nullptr);  // must not crash
     tc_cloth_desc_init(nullptr, sizeof(tc_cloth_desc));
+
+    SECTION("the 1.0 entry point fills the 1.0 fields and says so") {
+        tc_cloth_desc old;
+        fill_garbage(old);
+        tc_cloth_desc_default(&old);
+        CHECK(old.struct_size == TC_CLOTH_DESC_SIZE_1_0);
+        CHECK(std::memcmp(reinterpret_cast<const char*>(&old) + 4, reinterpret_cast<const char*>(&d) + 4,
+                          TC_CLOTH_DESC_SIZE_1_0 - 4) == 0);
+    }
+}
+
+TEST_CASE("tc_context_desc_init and tc_grid_desc_init equal the defaults and never write past struct_size",
+          "[defaults]") {
+    tc_context_desc c, c0;
+    tc_context_desc_default(&c0);
+    fill_garbage(c);
+    tc_context_desc_init(&c, sizeof c);
+    CHECK(std::memcmp(&c, &c0, sizeof c) == 0);
+    tc_grid_desc g, g0;
+    tc_grid_desc_default(&g0);
+    fill_garbage(g);
+    tc_grid_desc_init(&g, sizeof g);
+    CHECK(std::memcmp(&g, &g0, sizeof g) == 0);
+    // an older, smaller struct: the bytes past it stay untouched
+    unsigned char buf[sizeof(tc_grid_desc) + 8];
+    std::memset(buf, 0xab, sizeof buf);
+    tc_grid_desc_init(reinterpret_cast<tc_grid_desc*>(buf), 12);
+    uint32_t size = 0;
+    std::memcpy(&size, buf, 4);
+    CHECK(size == 12u);
+    for (size_t i = 12; i < sizeof buf; ++i) CHECK(buf[i] == 0xab);
+    tc_context_desc_init(nullptr, sizeof c);  // must not crash
+    tc_grid_desc_init(nullptr, sizeof g);
 }
 
 TEST_CASE("tc_grid_desc_default", "[defaults]") {

@@ -114,7 +114,7 @@ TEST_CASE("a world cut that would leave a zero-area face is refused and changes 
     // through the moved cloth: it made two faces of zero rest area.
     Context ctx;
     tc_cloth_desc d;
-    tc_cloth_desc_default(&d);
+    tc_cloth_desc_init(&d, sizeof d);
     tc_cloth* c = nullptr;
     TC_REQUIRE_OK(tc_cloth_create_mesh(ctx, &d, kJitteredPositions, 100, kJitteredIndices, 486, nullptr, &c));
     uint32_t n = 0;

@@ -129,7 +129,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     g.res_u = 2 + in.u8() % 10;
     g.res_v = 2 + in.u8() % 10;
     tc_cloth_desc d;
-    tc_cloth_desc_default(&d);
+    tc_cloth_desc_init(&d, sizeof d);
     d.tear_strain = (in.u8() & 1) ? 1.1f + float(in.u8() % 64) / 64.0f : 0.0f;
     d.max_faces = 4096;
     tc_cloth* c = nullptr;
