@@ -48,3 +48,13 @@ endif()
 if(TARGET tearcloth_hello)
   add_test(NAME hello_c COMMAND tearcloth_hello ${CMAKE_BINARY_DIR}/hello.obj)
 endif()
+
+# The Unity package without Unity: compiled against stubs of the UnityEngine
+# members it uses, then its behaviour and sample run over them against this
+# build's library (tests/unity_check/check.sh).
+find_program(TC_MCS_FOR_UNITY mcs)
+find_program(TC_MONO_FOR_UNITY mono)
+if(TC_MCS_FOR_UNITY AND TC_MONO_FOR_UNITY)
+  add_test(NAME unity_check COMMAND sh ${CMAKE_SOURCE_DIR}/tests/unity_check/check.sh)
+  set_tests_properties(unity_check PROPERTIES ENVIRONMENT "TEARCLOTH_LIB_DIR=$<TARGET_FILE_DIR:tearcloth>")
+endif()

@@ -458,7 +458,7 @@ public:
                 continue;
             }
             const uint32_t j = end == 0 ? 0 : n - 1;
-            const vec3 shift = t.at - (knife.a[j] + knife.b[j]) * 0.5f;
+            const vec3 shift = shift_onto_tip(knife, j, t.at);
             knife.a[j] = knife.a[j] + shift;
             knife.b[j] = knife.b[j] + shift;
             (end == 0 ? knife.start_vertex : knife.end_vertex) = t.vertex;
@@ -549,6 +549,17 @@ private:
             k.b.erase(k.b.begin() + j);
             if (j < k.given.size()) k.given.erase(k.given.begin() + j);
         }
+    }
+    // How far line j of the ribbon moves to pass through a tip at p. A blade
+    // line is centred on it. A camera ray (a screen knife, near plane to far
+    // plane) only moves across itself: centring it would slide it metres
+    // along its length, and the ribbon between it and the next ray, which
+    // still starts at the near plane, would fold over and miss the cloth.
+    static vec3 shift_onto_tip(const Knife& k, uint32_t j, vec3 p) {
+        const vec3 shift = p - (k.a[j] + k.b[j]) * 0.5f, u = k.b[j] - k.a[j];
+        const float uu = dot(u, u), s = uu > 0.0f ? dot(p - k.a[j], u) / uu : -1.0f;
+        if (!k.screen || !(s > 0.0f && s < 1.0f)) return shift;
+        return shift - u * (dot(shift, u) / uu);
     }
     // True if every line of the knife's ribbon passes within d of p.
     static bool within(const Knife& k, vec3 p, float d) {

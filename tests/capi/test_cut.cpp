@@ -390,8 +390,8 @@ namespace {
 // Column-major view-projections of a camera at (0, 0, 2) looking down -z at
 // the centred grid, 60 degree field of view, square aspect.
 enum class Depth { finite, infinite, reversed_infinite };
-std::array<float, 16> camera_view_proj(Depth depth) {
-    const float f = 1.0f / std::tan(0.5f * 1.0471976f), n = 0.1f, far = 10.0f;
+std::array<float, 16> camera_view_proj(Depth depth, float n = 0.1f, float far = 10.0f, float cam_x = 0.0f) {
+    const float f = 1.0f / std::tan(0.5f * 1.0471976f);
     // projection rows (OpenGL convention: clip w = -z_eye)
     float p[4][4] = {{f, 0, 0, 0}, {0, f, 0, 0}, {0, 0, 0, 0}, {0, 0, -1, 0}};
     if (depth == Depth::finite) {
@@ -403,11 +403,24 @@ std::array<float, 16> camera_view_proj(Depth depth) {
     } else {
         p[2][3] = n;  // depth n / distance: 1 at the near plane, 0 at infinity
     }
-    // view: translate by (0, 0, -2); view_proj = p * view
+    // view: translate by (-cam_x, 0, -2); view_proj = p * view
     std::array<float, 16> m{};
     for (int r = 0; r < 4; ++r)
-        for (int c = 0; c < 4; ++c) m[4 * c + r] = p[r][c] + (c == 3 ? -2.0f * p[r][2] : 0.0f);
+        for (int c = 0; c < 4; ++c) m[4 * c + r] = p[r][c] + (c == 3 ? -2.0f * p[r][2] - cam_x * p[r][0] : 0.0f);
     return m;
+}
+
+// Rest areas of the pieces, smallest first.
+std::vector<double> piece_areas(const tc_cloth* c) {
+    const std::vector<uint32_t> ids = piece_ids(c), idx = indices(c);
+    const std::vector<float> r = rest_positions(c);
+    std::vector<double> a(piece_count(c), 0.0);
+    for (size_t f = 0; f + 2 < idx.size(); f += 3) {
+        const V3 p0 = at(r, idx[f]);
+        a[ids[idx[f]]] += 0.5 * length(cross(at(r, idx[f + 1]) - p0, at(r, idx[f + 2]) - p0));
+    }
+    std::sort(a.begin(), a.end());
+    return a;
 }
 
 std::array<float, 2> to_ndc(const std::array<float, 16>& m, float x, float y, float z) {
@@ -449,6 +462,41 @@ TEST_CASE("tc_cloth_cut_screen takes finite, infinite and reversed-Z perspective
     }
     CHECK(std::fabs(areas[1][0] - areas[0][0]) < 1e-4);
     CHECK(std::fabs(areas[2][0] - areas[0][0]) < 1e-4);
+}
+
+TEST_CASE("a line dragged through tc_cloth_cut_screen a segment a frame cuts like one stroke, under any camera",
+          "[cut][screen][strokes]") {
+    // Game cameras see from 0.1 or 0.3 m to 100 m, 1 km or infinity; the
+    // mouse moves a little each frame, each segment starting where the last
+    // ended on the screen, and the camera may move in between.
+    Context ctx;
+    struct Cam {
+        Depth depth;
+        float n, far, drift;  // drift: the camera moves this far along x a frame
+    };
+    for (Cam cam : {Cam{Depth::finite, 0.1f, 100.0f, 0.0f}, Cam{Depth::finite, 0.3f, 1000.0f, 0.0f},
+                    Cam{Depth::infinite, 0.1f, 0.0f, 0.0f}, Cam{Depth::reversed_infinite, 0.1f, 0.0f, 0.0f},
+                    Cam{Depth::finite, 0.3f, 1000.0f, 0.004f}}) {
+        for (int segs : {1, 7, 40}) {
+            INFO("near " << cam.n << ", far " << cam.far << ", drift " << cam.drift << ", " << segs << " segments");
+            const tc_cloth_desc still = no_gravity_desc();
+            tc_cloth* c = make_grid(ctx, centred_grid(16), &still);
+            std::array<float, 2> last{};
+            for (int s = 0; s < segs; ++s) {
+                const std::array<float, 16> m = camera_view_proj(cam.depth, cam.n, cam.far, cam.drift * s);
+                const float x0 = -0.8f + 1.6f * s / segs, x1 = -0.8f + 1.6f * (s + 1) / segs;
+                const std::array<float, 2> a = s == 0 ? to_ndc(m, x0, 0.03f, 0.0f) : last, b = to_ndc(m, x1, 0.03f, 0.0f);
+                const float ndc[4] = {a[0], a[1], b[0], b[1]};
+                TC_REQUIRE_OK(tc_cloth_cut_screen(c, m.data(), ndc, 2, nullptr));
+                last = b;
+            }
+            REQUIRE(piece_count(c) == 2u);
+            const std::vector<double> a = piece_areas(c);
+            CHECK(std::fabs(a[0] - 0.47) < 0.01);  // above the line y = 0.03 (of 1 m^2)
+            CHECK(std::fabs(a[1] - 0.53) < 0.01);
+            tc_cloth_destroy(c);
+        }
+    }
 }
 
 TEST_CASE("tc_cloth_cut_screen refuses a matrix under which no ray is in front of the camera", "[cut][screen]") {

@@ -35,14 +35,6 @@ internal static class SmokeTest
         if (!condition) ++_failures;
     }
 
-    // A check that the library fails for now, for a reason outside this
-    // package: reported either way, counted neither way, so that the day it
-    // passes shows in the output.
-    private static void ExpectKnownIssue(bool condition, string what, string issue)
-    {
-        Console.WriteLine((condition ? "xpass " : "xfail ") + what + (condition ? " (known issue fixed: make it a check)" : " [" + issue + "]"));
-    }
-
     private static bool Near(float a, float b, float tolerance) { return Math.Abs(a - b) <= tolerance; }
 
     private static void Frame(TearClothBehaviour b)
@@ -330,10 +322,7 @@ internal static class SmokeTest
         Input.TestButtonHeld = false;
         sample.SendMessage("Update");
         Expect(b.Cloth.Events.Cuts > 1, "drag sample: " + b.Cloth.Events.Cuts + " segments cut");
-        ExpectKnownIssue(b.Cloth.PieceCount == 2, "drag sample: one line, 2 pieces (got " + b.Cloth.PieceCount + ")",
-                         "library: screen strokes that go on from a crack tip under a perspective camera whose " +
-                         "near-far range is wide leave one-face slivers; one stroke of many points, an " +
-                         "orthographic camera or world-space strokes part the cloth cleanly");
+        Expect(b.Cloth.PieceCount == 2, "drag sample: one line, 2 pieces (got " + b.Cloth.PieceCount + ")");
         Expect(!Private<bool>(sample, "_dragging"), "drag sample: released");
         Object.Destroy(b.gameObject);
         Object.Destroy(go);
