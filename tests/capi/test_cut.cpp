@@ -214,13 +214,8 @@ TEST_CASE("a cut straight across splits the cloth in two (once cutting lands)", 
         TC_REQUIRE_OK(tc_cloth_cut_screen(c, kIdentity, ndc, 2, &faces));
     }
     REQUIRE(faces != kUntouched);
-    if (faces == 0) {
-        WARN("the cut reported 0 faces cut: cutting is not implemented yet; checking only that nothing changed");
-        check_same(before, snapshot(c));
-        CHECK(piece_count(c) == 1u);
-    } else {
-        check_cut_across(c, before, faces);
-    }
+    REQUIRE(faces > 0u);  // the knife crosses the whole cloth
+    check_cut_across(c, before, faces);
 }
 
 TEST_CASE("a slit that ends inside the cloth keeps it in one piece", "[cut]") {
@@ -229,10 +224,7 @@ TEST_CASE("a slit that ends inside the cloth keeps it in one piece", "[cut]") {
     const float slit[6] = {-0.2f, 0.03f, 0.0f, 0.2f, 0.03f, 0.0f};
     uint32_t faces = kUntouched;
     TC_REQUIRE_OK(tc_cloth_cut(c, slit, 2, kBlade, &faces));
-    if (faces == 0) {
-        WARN("the slit reported 0 faces cut: cutting is not implemented yet");
-        return;
-    }
+    REQUIRE(faces > 0u);
     CHECK(faces < 81u * 2u);
     uint32_t V = 0, I = 0;
     TC_REQUIRE_OK(tc_cloth_counts(c, &V, &I));
@@ -256,10 +248,7 @@ TEST_CASE("copies of a pinned vertex made by a cut stay pinned", "[cut][pin]") {
     const float across[6] = {-0.8f, 0.03f, 0.0f, 0.8f, 0.03f, 0.0f};
     uint32_t faces = 0;
     TC_REQUIRE_OK(tc_cloth_cut(c, across, 2, kBlade, &faces));
-    if (faces == 0) {
-        WARN("the cut reported 0 faces cut: cutting is not implemented yet");
-        return;
-    }
+    REQUIRE(faces > 0u);
     REQUIRE(piece_count(c) == 2u);
     const std::vector<float> rest = rest_positions(c);
     std::vector<uint32_t> copies;
@@ -292,11 +281,7 @@ TEST_CASE("tc_cloth_cut_rest cuts the rest shape wherever the cloth has gone", "
     check_same(before, snapshot(c));
     faces = kUntouched;
     TC_REQUIRE_OK(tc_cloth_cut_rest(c, across, 2, kBlade, &faces));
-    if (faces == 0) {
-        WARN("the rest-space cut reported 0 faces cut: cutting is not implemented yet");
-        check_same(before, snapshot(c));
-        return;
-    }
+    REQUIRE(faces > 0u);
     CHECK(piece_count(c) == 2u);
     CHECK(vertex_count(c) > before.vertices);
 }

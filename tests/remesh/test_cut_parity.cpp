@@ -1,7 +1,8 @@
 // test_cut_parity.cpp - the same cuts on the CPU and on the GPU give the same
 // mesh: the same counts, the same faces in the same order, the same new
 // vertices (the prefix sums fix the order; both backends do the same IEEE
-// operations, so the positions agree to the bit). Skipped without a GPU.
+// operations, so the positions agree to 1e-6 m, which is what is checked).
+// Skipped without a GPU.
 #include "remesh_support.h"
 #include "scene_obj.h"
 

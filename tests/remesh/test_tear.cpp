@@ -72,7 +72,7 @@ TEST(Tear, StripPulledApartTearsAcrossThePull) {
         }
     }
     std::printf("tear band in rest x: [%.3f, %.3f]\n", lo, hi);
-    EXPECT_LT(hi - lo, 0.25f);
+    EXPECT_LT(hi - lo, 0.1f);  // measured 0.06 (docs/cutting.md)
 }
 
 TEST(Tear, BelowTheThresholdNothingTears) {
