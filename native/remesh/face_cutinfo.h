@@ -47,6 +47,8 @@ TC_HD TC_INLINE bool knife_enters_corner(const vec3 P[3], uint32_t m, vec3 kn, v
 constexpr float kTipNearPort = 0.25f;
 
 TC_HD TC_INLINE uint32_t popcount3(uint32_t m) { return (m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u); }
+// The index (0, 1, 2) of the one bit set in a 3-bit mask.
+TC_HD TC_INLINE uint32_t bit_index3(uint32_t one_hot) { return one_hot == 1u ? 0u : (one_hot == 2u ? 1u : 2u); }
 
 template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
@@ -163,11 +165,11 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
         } else if (ports == 2) {
             if (popcount3(cps) == 2) {
                 const uint32_t k = (~cps) & 7u;  // the edge without CutPoint
-                const uint32_t kk = (k == 1u) ? 0u : (k == 2u ? 1u : 2u);
+                const uint32_t kk = bit_index3(k);
                 code |= (1u + kk) << 7;
             } else if (popcount3(cps) == 1) {
-                const uint32_t k = (cps == 1u) ? 0u : (cps == 2u ? 1u : 2u);
-                const uint32_t m = (nodes == 1u) ? 0u : (nodes == 2u ? 1u : 2u);
+                const uint32_t k = bit_index3(cps);
+                const uint32_t m = bit_index3(nodes);
                 if (m == k) {
                     code |= (4u + k) << 7;  // edge-node CutEdge
                 } else {
@@ -176,7 +178,7 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
                 }
             } else {
                 const uint32_t k = (~nodes) & 7u;  // two nodes: the edge between them
-                const uint32_t kk = (k == 1u) ? 0u : (k == 2u ? 1u : 2u);
+                const uint32_t kk = bit_index3(k);
                 code |= 3u << (10 + 2 * kk);
             }
         }
@@ -195,7 +197,7 @@ void edge_cut_bits(Ex& ex, uint32_t E, const uint32_t* edges, const uint32_t* ed
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         uint32_t b = 0;
         const uint32_t f1 = edge_faces[2 * e + 1];
-        if (f1 != 0xffffffffu) {
+        if (f1 != kNone) {
             const uint32_t lo = edges[2 * e];
             for (uint32_t s = 0; s < 2; ++s) {
                 const uint32_t f = edge_faces[2 * e + s];
