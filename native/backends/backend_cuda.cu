@@ -40,10 +40,10 @@ public:
         a.set_zero();
         double best = 0;
         for (int rep = 0; rep < 6; ++rep) {
-            ex_.stamp(14);
+            ex_.stamp(kProbeBegin);
             b.copy_from(a, n);
-            ex_.stamp(15);
-            if (rep) best = std::max(best, 2.0 * double(n) / ex_.seconds(14, 15));
+            ex_.stamp(kProbeEnd);
+            if (rep) best = std::max(best, 2.0 * double(n) / ex_.seconds(kProbeBegin, kProbeEnd));
         }
         return best;
     }

@@ -10,6 +10,7 @@
 #include "backends/cloth.h"
 #include "core/cloth_state.h"
 #include "core/error.h"
+#include "exec/stamps.h"
 #include "heat/heat_diffusion.h"
 #include "heat/heat_pending.h"
 #include "heat/heat_shrink.h"
@@ -184,15 +185,15 @@ public:
         SolverParams local = sp_;
         local.ground_height -= anchor_.y;
         const Tethers* teth = tethers();  // timed on its own (last_tether_seconds)
-        ex_.stamp(8);
+        ex_.stamp(kStepBegin);
         pd_begin(ex_, st_, scratch_);
         if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth))
             ex_.run_graph(graph_, graph_key(h), [&] {
                 for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col, teth);
             });
         pd_check(ex_, st_, scratch_);
-        ex_.stamp(9);
-        step_seconds_ = ex_.seconds(8, 9);
+        ex_.stamp(kStepEnd);
+        step_seconds_ = ex_.seconds(kStepBegin, kStepEnd);
         if (heat_on_) heat(dt);
         if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt);
     }
@@ -222,7 +223,7 @@ public:
     // Diffusion and cooling, then shrinking, then what that leaves to do
     // (heat_pending: one host sync): a melt, or new rest frames.
     void heat(float dt) {
-        ex_.stamp(12);
+        ex_.stamp(kHeatBegin);
         heat_diffusion(ex_, st_, heat_, HeatSourcesView{heat_sources_.data(), uint32_t(heat_source_count_)}, sp_, dt);
         heat_shrink(ex_, st_, sp_);
         const uint32_t due = heat_pending(ex_, st_, heat_flags_, sp_);
@@ -235,8 +236,8 @@ public:
             ++version_;
             tethers_dirty_ = true;  // new topology, or the paths shrank
         }
-        ex_.stamp(13);
-        heat_seconds_ = ex_.seconds(12, 13);
+        ex_.stamp(kHeatEnd);
+        heat_seconds_ = ex_.seconds(kHeatBegin, kHeatEnd);
     }
     // The tethers of the current pins and topology: rebuilt when the pins
     // or the rest lengths changed, repaired after cuts and tears; null when
@@ -245,7 +246,7 @@ public:
         tether_seconds_ = 0;
         if (sp_.tether_scale <= 0.0f) return nullptr;
         if (tethers_dirty_ || tethers_cut_) {
-            ex_.stamp(16);
+            ex_.stamp(kTethersBegin);
             if (tethers_dirty_) {
                 tethers_on_ = ex_.reduce_max(st_.pinned.data(), st_.vertex_count) != 0;
                 if (tethers_on_) tethers_ = build_tethers(ex_, st_);
@@ -254,8 +255,8 @@ public:
             }
             tethers_dirty_ = tethers_cut_ = false;
             ++version_;
-            ex_.stamp(17);
-            tether_seconds_ = ex_.seconds(16, 17);
+            ex_.stamp(kTethersEnd);
+            tether_seconds_ = ex_.seconds(kTethersBegin, kTethersEnd);
         }
         return tethers_on_ ? &tethers_ : nullptr;
     }

@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/memory.h"
+#include "exec/stamps.h"
 #include "exec/thread_pool.h"
 
 namespace tc {
@@ -47,9 +48,8 @@ public:
 class CpuExec {
 public:
     static constexpr bool is_device = false;
-    // Timing slots: 0-7, 10, 11 a cut's phases; 8, 9 the step; 12, 13 heat;
-    // 14, 15 the bandwidth probe; 16, 17 the tethers' rebuild.
-    static constexpr int kStampSlots = 18;
+    // Timing slots: one per Stamp (exec/stamps.h).
+    static constexpr int kStampSlots = kStampCount;
     void activate() const {}
 
     explicit CpuExec(int threads) : threads_(threads > 0 ? threads : default_threads()), pool_(threads_) {}

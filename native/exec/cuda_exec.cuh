@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/memory.h"
+#include "exec/stamps.h"
 
 namespace tc {
 
@@ -285,7 +286,7 @@ private:
     size_t scratch_bytes_ = 0;
     uint32_t* scalars_ = nullptr;
     void* pinned_ = nullptr;
-    cudaEvent_t events_[18] = {};  // the slots of CpuExec::kStampSlots
+    cudaEvent_t events_[kStampCount] = {};  // one per Stamp (exec/stamps.h)
 };
 
 }  // namespace tc

@@ -12,6 +12,7 @@
 
 #include "core/cloth_state.h"
 #include "core/gather_vertices.h"
+#include "exec/stamps.h"
 #include "remesh/cut_timings.h"
 #include "remesh/edge_crossings.h"
 #include "remesh/face_cutinfo.h"
@@ -79,7 +80,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
     CutResult res;
-    ex.stamp(0);
+    ex.stamp(kCutBegin);
 
     // the knife in one upload: ribbon a, ribbon b, inner segments p, q
     const InnerSegments inner = knife_inner_segments(knife);
@@ -116,7 +117,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     edge_crossings(ex, E, st.topo.edges.data(), pos,
                    KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
     keep_off_boundaries(ex, st, moved.data(), est.data(), et.data());
-    ex.stamp(1);
+    ex.stamp(kCutCrossings);
     face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), est.data(), et.data(), pos,
                  segs, margin, code.data(), fbary.data());
     edge_cut_bits(ex, E, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(),
@@ -131,23 +132,23 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
         cf[f] = (FaceCode::has_inner_cut(cd[f]) || on_edge) ? 1u : 0u;
     });
     const uint32_t faces_cut = ex.reduce_sum(cf, F);
-    ex.stamp(2);
+    ex.stamp(kCutInfo);
     if (faces_cut == 0) {
         tm = CutTimings{};
-        tm.crossings = ex.seconds(0, 1);
-        tm.cutinfo = ex.seconds(1, 2);
-        tm.total = ex.seconds(0, 2);
+        tm.crossings = ex.seconds(kCutBegin, kCutCrossings);
+        tm.cutinfo = ex.seconds(kCutCrossings, kCutInfo);
+        tm.total = ex.seconds(kCutBegin, kCutInfo);
         return res;  // the knife missed: nothing changes
     }
 
     const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
     RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped, cp.max_faces ? cp.max_faces : kNone,
                                  cp.max_vertices ? cp.max_vertices : kNone);
-    ex.stamp(3);
+    ex.stamp(kCutRefined);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
-    ex.stamp(4);
+    ex.stamp(kCutRefinedTopology);
     WedgeMap wm = node_wedges(ex, V, rm, rt, tips_out);
-    ex.stamp(5);
+    ex.stamp(kCutWedges);
 
     // final vertex attributes: each copies the refined vertex it came from;
     // a pull force stays on the original vertex only, pins on every copy
@@ -171,7 +172,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     if (slide)
         flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, moved.data(), V,
                    knife.start_vertex, knife.end_vertex);
-    ex.stamp(6);
+    ex.stamp(kCutGathered);
     // Should a face of (near) zero rest area, which creation would refuse,
     // come of slides or flips (seen once, where an earlier face was already
     // that thin), the cut is made again the paper's way: no slides, no flips.
@@ -185,16 +186,16 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
     if (slide) smooth_nodes(ex, out, V, moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
     out.con = build_constraints(ex, out, sp);
-    ex.stamp(7);
+    ex.stamp(kCutEnd);
 
-    tm.crossings = ex.seconds(0, 1);
-    tm.cutinfo = ex.seconds(1, 2);
-    tm.counts_scans = ex.seconds(2, 10);
-    tm.new_nodes = ex.seconds(10, 11);
-    tm.new_faces = ex.seconds(11, 3);
-    tm.mapping = ex.seconds(3, 5);  // refined topology and wedges
-    tm.rebuild = ex.seconds(5, 7);
-    tm.total = ex.seconds(0, 7);
+    tm.crossings = ex.seconds(kCutBegin, kCutCrossings);
+    tm.cutinfo = ex.seconds(kCutCrossings, kCutInfo);
+    tm.counts_scans = ex.seconds(kCutInfo, kCutCounts);
+    tm.new_nodes = ex.seconds(kCutCounts, kCutNodes);
+    tm.new_faces = ex.seconds(kCutNodes, kCutRefined);
+    tm.mapping = ex.seconds(kCutRefined, kCutWedges);  // refined topology and wedges
+    tm.rebuild = ex.seconds(kCutWedges, kCutEnd);
+    tm.total = ex.seconds(kCutBegin, kCutEnd);
 
     res.faces_cut = faces_cut;
     res.state = std::move(out);

@@ -13,6 +13,7 @@
 #include "core/cloth_state.h"
 #include "core/error.h"
 #include "exec/atomics.h"
+#include "exec/stamps.h"
 #include "remesh/face_split.h"
 
 namespace tc {
@@ -84,7 +85,7 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
         fail(Status::budget, "the cut would give the cloth " + std::to_string(uint64_t(V) + n_ecp + n_fcp) +
                                   " vertices, past its max_vertices (" + std::to_string(max_vertices) +
                                   "); nothing was changed");
-    ex.stamp(10);  // counts and scans done (phase timing, see cut_mesh)
+    ex.stamp(kCutCounts);  // counts and scans done (phase timing, see cut_mesh)
 
     RefinedMesh r;
     const uint32_t R = V + n_ecp + n_fcp;
@@ -170,7 +171,7 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
         });
     }
 
-    ex.stamp(11);  // new nodes done
+    ex.stamp(kCutNodes);  // new nodes done
 
     // new faces: each face writes its pattern at its scanned offset
     uint32_t* sf = r.faces.data();
