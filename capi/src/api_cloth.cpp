@@ -230,11 +230,7 @@ TC_READ_VERTEX_BUFFER(tc_cloth_read_normals, vec3, read_normals)
 TC_READ_VERTEX_BUFFER(tc_cloth_read_uvs, vec2, read_uvs)
 
 TC_API void tc_mesh_buffers_init(tc_mesh_buffers* b, uint32_t struct_size) {
-    if (!b || struct_size < sizeof(uint32_t)) return;
-    tc_mesh_buffers full{};
-    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
-    full.struct_size = n;
-    std::memcpy(b, &full, n);
+    write_struct_prefix(b, tc_mesh_buffers{}, struct_size);
 }
 
 TC_API tc_status tc_cloth_read_mesh(const tc_cloth* cloth, const tc_mesh_buffers* buffers, uint32_t* out_vertex_count,

@@ -51,9 +51,7 @@ TC_API void tc_cloth_desc_init(tc_cloth_desc* out, uint32_t struct_size) {
     d->tear_speed = sp.tear_speed;
     d->max_faces = cp.max_faces;
     d->max_vertices = cp.max_vertices;
-    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
-    full.struct_size = n;
-    std::memcpy(out, &full, n);
+    write_struct_prefix(out, full, struct_size);
 }
 
 // The 1.0 ABI's entry point: its hosts' struct ends at tear_per_step.
@@ -62,20 +60,14 @@ TC_API void tc_cloth_desc_default(tc_cloth_desc* d) { tc_cloth_desc_init(d, TC_C
 // The first struct_size bytes of what the 1.0 default writes (these structs
 // have not grown since).
 TC_API void tc_grid_desc_init(tc_grid_desc* g, uint32_t struct_size) {
-    if (!g || struct_size < sizeof(uint32_t)) return;
     tc_grid_desc full;
     tc_grid_desc_default(&full);
-    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
-    full.struct_size = n;
-    std::memcpy(g, &full, n);
+    write_struct_prefix(g, full, struct_size);
 }
 TC_API void tc_context_desc_init(tc_context_desc* c, uint32_t struct_size) {
-    if (!c || struct_size < sizeof(uint32_t)) return;
     tc_context_desc full;
     tc_context_desc_default(&full);
-    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
-    full.struct_size = n;
-    std::memcpy(c, &full, n);
+    write_struct_prefix(c, full, struct_size);
 }
 
 TC_API void tc_grid_desc_default(tc_grid_desc* g) {

@@ -130,6 +130,17 @@ tc_status read_desc(const T* in, T& out, void (*defaults)(T*), const char* name,
 
 bool finite3(const float* p);
 
+// The _init functions' rule: the first struct_size bytes of full (at most its
+// own size) land in *out, with struct_size set to what was written, so that
+// no library writes past an older header's struct.
+template <class T>
+void write_struct_prefix(T* out, T full, uint32_t struct_size) {
+    if (!out || struct_size < sizeof(uint32_t)) return;
+    const uint32_t n = struct_size < sizeof full ? struct_size : uint32_t(sizeof full);
+    full.struct_size = n;
+    std::memcpy(out, &full, n);
+}
+
 inline tc_status check_capacity(uint32_t have, uint32_t need, const char* fn, const char* what) {
     if (have < need)
         return error(TC_ERROR_CAPACITY_TOO_SMALL, std::string(fn) + ": capacity " + std::to_string(have) + " " + what +
