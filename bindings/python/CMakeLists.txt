@@ -35,6 +35,8 @@ set(TC_PYTHON_EXECUTABLE "${Python_EXECUTABLE}" CACHE INTERNAL "The interpreter 
 
 pybind11_add_module(tearcloth_py MODULE tearcloth_py.cpp)
 target_link_libraries(tearcloth_py PRIVATE tearcloth)
+# the desc fields' one table (keyword names and kinds), from the C layer
+target_include_directories(tearcloth_py PRIVATE ${PROJECT_SOURCE_DIR}/capi/src)
 if(APPLE)
   set(_tc_origin "@loader_path")
 else()

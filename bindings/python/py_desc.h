@@ -16,8 +16,9 @@
 #include <mutex>
 #include <string>
 #include <vector>
-#include "tearcloth.h"
+#include "cloth_desc_fields.h"
 #include "py_arrays.h"
+#include "tearcloth.h"
 
 namespace py = pybind11;
 
@@ -31,22 +32,10 @@ struct Field {
     size_t offset;
 };
 
-#define TC_FIELD(kind, name) Field{#name, FieldKind::kind, offsetof(tc_cloth_desc, name)}
-inline const Field kClothFields[] = {
-    TC_FIELD(F32, density),          TC_FIELD(F32, stretch_stiffness), TC_FIELD(F32, bend_stiffness),
-    TC_FIELD(F32, strain_min),       TC_FIELD(F32, strain_max),        TC_FIELD(F32, damping),
-    TC_FIELD(VEC3, gravity),         TC_FIELD(U32, substeps),          TC_FIELD(U32, iterations),
-    TC_FIELD(F32, chebyshev_rho),    TC_FIELD(U32, chebyshev_delay),   TC_FIELD(F32, relaxation),
-    TC_FIELD(U32, ground_enabled),   TC_FIELD(F32, ground_height),     TC_FIELD(F32, friction),
-    TC_FIELD(F32, collision_margin), TC_FIELD(F32, max_speed),         TC_FIELD(F32, cut_snap),
-    TC_FIELD(F32, cut_face_margin),  TC_FIELD(F32, tear_strain),       TC_FIELD(U32, tear_per_step),
-    TC_FIELD(F32, heat_diffusivity), TC_FIELD(F32, heat_cooling),      TC_FIELD(F32, ambient_temperature),
-    TC_FIELD(F32, shrink_temperature), TC_FIELD(F32, melt_temperature), TC_FIELD(F32, shrink_max),
-    TC_FIELD(U32, heat_iterations),  TC_FIELD(F32, tether_scale),      TC_FIELD(F32, tear_speed),
-    TC_FIELD(U32, max_faces),
-    TC_FIELD(U32, max_vertices),
-};
-#undef TC_FIELD
+// the fields and their kinds come from the C layer's one table of them
+#define TC_PY_FIELD(kind, field, native, rule, says) Field{#field, FieldKind::kind, offsetof(tc_cloth_desc, field)},
+inline const Field kClothFields[] = {TC_CLOTH_DESC_FIELDS(TC_PY_FIELD)};
+#undef TC_PY_FIELD
 
 inline const Field* find_field(const std::string& name) {
     for (const Field& f : kClothFields)
