@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
+#include "core/hd.h"
 #include "core/math.h"
 #include "core/memory.h"
 #include "core/params.h"
@@ -43,7 +45,46 @@ struct Constraints {
     uint32_t hinge_terms = 0;
 };
 
+// What a vertex made on the old surface (a cut's CutPoint, a node slid or
+// moved along it) takes of an attribute: interpolated there (it is a point of
+// the old surface), or cleared (pins and pulls stay on the old vertices).
+// Tags, so that a visitor's branches are chosen at compile time.
+struct Interpolated {};
+struct Cleared {};
+template <class Rule>
+constexpr bool is_interpolated = std::is_same_v<Rule, Interpolated>;
+
 // The per-vertex arrays, shared by the cloth's state and a cut's refined mesh.
+// The list of them is written twice, side by side: as Arrays here (visited by
+// for_each_array) and as raw pointers for kernels (VertexPointers, visited by
+// visit_vertex_attributes); a new attribute is one line in each, and nothing
+// else in the code names them all.
+struct VertexPointers {
+    vec3* x;
+    vec3* v;
+    vec3* rest;
+    vec2* uv;
+    uint32_t* pinned;
+    vec3* pin_target;
+    vec3* force;
+    float* temperature;
+    float* shrink;
+};
+
+// f(out's array, in's array, rule) for every attribute of two pointer sets.
+template <class F>
+TC_HD TC_INLINE void visit_vertex_attributes(const VertexPointers& out, const VertexPointers& in, F&& f) {
+    f(out.x, in.x, Interpolated{});
+    f(out.v, in.v, Interpolated{});
+    f(out.rest, in.rest, Interpolated{});
+    f(out.uv, in.uv, Interpolated{});
+    f(out.pinned, in.pinned, Cleared{});
+    f(out.pin_target, in.pin_target, Cleared{});
+    f(out.force, in.force, Cleared{});
+    f(out.temperature, in.temperature, Interpolated{});
+    f(out.shrink, in.shrink, Interpolated{});
+}
+
 struct VertexAttributes {
     Array<vec3> x;     // positions
     Array<vec3> v;     // velocities
@@ -55,30 +96,69 @@ struct VertexAttributes {
     Array<float> temperature;  // degrees (the unit of the desc's temperatures)
     Array<float> shrink;       // rest-size factor left by heat, (0, 1]; 1 = unshrunk
 
+    // f(this's array, o's array) for every attribute, in VertexPointers' order.
+    template <class F>
+    void for_each_array(VertexAttributes& o, F&& f) {
+        f(x, o.x);
+        f(v, o.v);
+        f(rest, o.rest);
+        f(uv, o.uv);
+        f(pinned, o.pinned);
+        f(pin_target, o.pin_target);
+        f(force, o.force);
+        f(temperature, o.temperature);
+        f(shrink, o.shrink);
+    }
+    VertexPointers pointers() const {
+        // (the arrays own device or host memory that kernels write: the
+        // pointers are not const even from a const state)
+        auto p = [](const auto& a) { return const_cast<std::remove_const_t<std::remove_pointer_t<decltype(a.data())>>*>(a.data()); };
+        return VertexPointers{p(x), p(v), p(rest), p(uv), p(pinned), p(pin_target), p(force), p(temperature), p(shrink)};
+    }
     void allocate(Memory& m, uint32_t n) {
-        x = Array<vec3>(m, n);
-        v = Array<vec3>(m, n);
-        rest = Array<vec3>(m, n);
-        uv = Array<vec2>(m, n);
-        pinned = Array<uint32_t>(m, n);
-        pin_target = Array<vec3>(m, n);
-        force = Array<vec3>(m, n);
-        temperature = Array<float>(m, n);
-        shrink = Array<float>(m, n);
+        for_each_array(*this, [&](auto& a, auto&) { a = std::remove_reference_t<decltype(a)>(m, n); });
     }
     // The first n vertices of o (same memory space).
     void copy_prefix_from(const VertexAttributes& o, uint32_t n) {
-        x.copy_from(o.x, n);
-        v.copy_from(o.v, n);
-        rest.copy_from(o.rest, n);
-        uv.copy_from(o.uv, n);
-        pinned.copy_from(o.pinned, n);
-        pin_target.copy_from(o.pin_target, n);
-        force.copy_from(o.force, n);
-        temperature.copy_from(o.temperature, n);
-        shrink.copy_from(o.shrink, n);
+        for_each_array(const_cast<VertexAttributes&>(o), [&](auto& a, auto& b) { a.copy_from(b, n); });
     }
 };
+
+// A new vertex i of out at the point t of the way from a to b in in.
+TC_HD TC_INLINE void lerp_vertex(const VertexPointers& out, uint32_t i, const VertexPointers& in, uint32_t a, uint32_t b,
+                                 float t) {
+    visit_vertex_attributes(out, in, [&](auto* o, const auto* s, auto rule) {
+        if constexpr (is_interpolated<decltype(rule)>)
+            o[i] = s[a] + (s[b] - s[a]) * t;
+        else
+            o[i] = {};
+    });
+}
+// A new vertex i of out at barycentric weights (w0, w1, w2) of a, b, c in in.
+TC_HD TC_INLINE void bary_vertex(const VertexPointers& out, uint32_t i, const VertexPointers& in, uint32_t a, uint32_t b,
+                                 uint32_t c, float w0, float w1, float w2) {
+    visit_vertex_attributes(out, in, [&](auto* o, const auto* s, auto rule) {
+        if constexpr (is_interpolated<decltype(rule)>)
+            o[i] = s[a] * w0 + s[b] * w1 + s[c] * w2;
+        else
+            o[i] = {};
+    });
+}
+// Vertex v of p moved within the surface to the point t of the way to o (in
+// place: pins and pulls untouched).
+TC_HD TC_INLINE void slide_vertex(const VertexPointers& p, uint32_t v, uint32_t o, float t) {
+    visit_vertex_attributes(p, p, [&](auto* a, const auto*, auto rule) {
+        if constexpr (is_interpolated<decltype(rule)>) a[v] = a[v] + (a[o] - a[v]) * t;
+    });
+}
+// Vertex v of p moved within the surface to barycentric weights of a, b, c
+// (in place: pins and pulls untouched).
+TC_HD TC_INLINE void move_vertex(const VertexPointers& p, uint32_t v, uint32_t a, uint32_t b, uint32_t c, float w0,
+                                 float w1, float w2) {
+    visit_vertex_attributes(p, p, [&](auto* q, const auto*, auto rule) {
+        if constexpr (is_interpolated<decltype(rule)>) q[v] = q[a] * w0 + q[b] * w1 + q[c] * w2;
+    });
+}
 
 struct ClothState : VertexAttributes {
     uint32_t vertex_count = 0;

@@ -96,21 +96,7 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
     r.side_cut = Array<uint32_t>(mem, n_sub);
     r.copy_prefix_from(va, V);
 
-    vec3* rx = r.x.data();
-    vec3* rv = r.v.data();
-    vec3* rr = r.rest.data();
-    vec2* ruv = r.uv.data();
-    uint32_t* rpin = r.pinned.data();
-    vec3* rtg = r.pin_target.data();
-    vec3* rf = r.force.data();
-    float* rT = r.temperature.data();
-    float* rs = r.shrink.data();
-    const float* T = va.temperature.data();
-    const float* S = va.shrink.data();
-    const vec3* x = va.x.data();
-    const vec3* v = va.v.data();
-    const vec3* X = va.rest.data();
-    const vec2* uv = va.uv.data();
+    const VertexPointers to = r.pointers(), from = va.pointers();
     const uint32_t* edges = st.topo.edges.data();
     const uint32_t* faces = st.faces.data();
     const uint32_t* fe = st.topo.face_edges.data();
@@ -122,32 +108,14 @@ RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         if (est[e] != kEdgeCutPoint) return;
         const uint32_t i = V + ecp_i[e], a = edges[2 * e], b = edges[2 * e + 1];
-        const float t = et[e];
-        rx[i] = lerp(x[a], x[b], t);
-        rv[i] = lerp(v[a], v[b], t);
-        rr[i] = lerp(X[a], X[b], t);
-        ruv[i] = lerp(uv[a], uv[b], t);
-        rT[i] = T[a] + (T[b] - T[a]) * t;
-        rs[i] = S[a] + (S[b] - S[a]) * t;
-        rpin[i] = 0;
-        rtg[i] = vec3{0.0f, 0.0f, 0.0f};
-        rf[i] = vec3{0.0f, 0.0f, 0.0f};
+        lerp_vertex(to, i, from, a, b, et[e]);
     });
     const uint32_t fcp_base = V + n_ecp;
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         if (!FaceCode::face_cp(code[f])) return;
         const uint32_t i = fcp_base + fcp_i[f];
         const uint32_t a = faces[3 * f], b = faces[3 * f + 1], c = faces[3 * f + 2];
-        const float w0 = fb[3 * f], w1 = fb[3 * f + 1], w2 = fb[3 * f + 2];
-        rx[i] = x[a] * w0 + x[b] * w1 + x[c] * w2;
-        rv[i] = v[a] * w0 + v[b] * w1 + v[c] * w2;
-        rr[i] = X[a] * w0 + X[b] * w1 + X[c] * w2;
-        ruv[i] = uv[a] * w0 + uv[b] * w1 + uv[c] * w2;
-        rT[i] = T[a] * w0 + T[b] * w1 + T[c] * w2;
-        rs[i] = S[a] * w0 + S[b] * w1 + S[c] * w2;
-        rpin[i] = 0;
-        rtg[i] = vec3{0.0f, 0.0f, 0.0f};
-        rf[i] = vec3{0.0f, 0.0f, 0.0f};
+        bary_vertex(to, i, from, a, b, c, fb[3 * f], fb[3 * f + 1], fb[3 * f + 2]);
     });
     if (tips_out) {
         ex.for_each(2, [=] TC_HD(uint32_t i) { tips_out[i] = kNone; });

@@ -57,9 +57,8 @@ void smooth_nodes(Ex& ex, ClothState& s, uint32_t first_new, const uint32_t* mov
     const uint32_t* edges = s.topo.edges.data();
     const uint32_t* pinned = s.pinned.data();
     const vec3* force = s.force.data();
-    vec3 *X = s.rest.data(), *x = s.x.data(), *vel = s.v.data();
-    vec2* uv = s.uv.data();
-    float *T = s.temperature.data(), *S = s.shrink.data();
+    const VertexPointers sp = s.pointers();
+    vec3 *X = s.rest.data(), *x = s.x.data();
 
     near_cut.set_zero();
     ex.for_each(F, [=] TC_HD(uint32_t f) {
@@ -192,12 +191,7 @@ void smooth_nodes(Ex& ex, ClothState& s, uint32_t first_new, const uint32_t* mov
             if (!wn[v]) return;
             const float w0 = wt[3 * v], w1 = wt[3 * v + 1], w2 = wt[3 * v + 2];
             const uint32_t a = fr[3 * v], b = fr[3 * v + 1], c = fr[3 * v + 2];
-            X[v] = X[a] * w0 + X[b] * w1 + X[c] * w2;
-            x[v] = x[a] * w0 + x[b] * w1 + x[c] * w2;
-            vel[v] = vel[a] * w0 + vel[b] * w1 + vel[c] * w2;
-            uv[v] = uv[a] * w0 + uv[b] * w1 + uv[c] * w2;
-            T[v] = T[a] * w0 + T[b] * w1 + T[c] * w2;
-            S[v] = S[a] * w0 + S[b] * w1 + S[c] * w2;
+            move_vertex(sp, v, a, b, c, w0, w1, w2);
         });
     }
 }

@@ -68,9 +68,8 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
     // the snapped attributes, updated round by round
     out.allocate(mem, V);
     out.copy_prefix_from(st, V);
-    vec3 *ox = out.x.data(), *ov = out.v.data(), *orr = out.rest.data();
-    vec2* ouv = out.uv.data();
-    float *oT = out.temperature.data(), *oS = out.shrink.data();
+    const VertexPointers op = out.pointers();
+    vec3 *ox = out.x.data(), *orr = out.rest.data();
 
     // which nodes lie on a boundary, and may slide along it (straight there)
     Array<uint32_t> straight(mem, V);
@@ -175,12 +174,7 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
             if (wn[v] != 1) return;
             const uint32_t o = wa[v];
             const float d = wd[v];
-            ox[v] = lerp(ox[v], ox[o], d);
-            ov[v] = lerp(ov[v], ov[o], d);
-            orr[v] = lerp(orr[v], orr[o], d);
-            ouv[v] = lerp(ouv[v], ouv[o], d);
-            oT[v] = oT[v] + (oT[o] - oT[v]) * d;
-            oS[v] = oS[v] + (oS[o] - oS[v]) * d;
+            slide_vertex(op, v, o, d);
             mv[v] = 1;
         });
     }
