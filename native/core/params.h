@@ -69,6 +69,15 @@ struct CutParams {
     uint32_t max_faces = 0;
     // The most vertices, the same way (see vertex_budget).
     uint32_t max_vertices = 0;
+
+    // The values the remesh uses (tearcloth.h documents these floors): a
+    // snap below 1e-3 of an edge and a margin below 0.01 would make slivers
+    // of float-rounding size.
+    float snap_used() const { return snap > 1e-3f ? snap : 1e-3f; }
+    float face_margin_used() const { return face_margin > 0.3f ? 0.3f : (face_margin > 0.01f ? face_margin : 0.01f); }
+    // The budgets refine_mesh checks (kNone-like: none).
+    uint32_t face_limit() const { return max_faces ? max_faces : 0xffffffffu; }
+    uint32_t vertex_limit() const { return max_vertices ? max_vertices : 0xffffffffu; }
 };
 
 // The face budget a cloth created with `created_faces` faces has.

@@ -50,7 +50,7 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
     Memory& mem = ex.memory();
     const uint32_t F = st.face_count, E = st.topo.edge_count;
     const float tm = melt_isoline(sp.melt_temperature), rim = sp.melt_temperature, snap = fmaxf(cp.snap, kMeltSnap);
-    const float margin = fminf(fmaxf(cp.face_margin, 0.01f), 0.3f);
+    const float margin = cp.face_margin_used();
 
     Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, size_t(F) + 1);
     Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
@@ -68,8 +68,7 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
     edge_cut_bits(ex, E, edges, st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(), code.data(),
                   ebits.data());
     const CutInfo ci{es, etp, ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, nullptr, nullptr, cp.max_faces ? cp.max_faces : kNone,
-                                 cp.max_vertices ? cp.max_vertices : kNone);
+    RefinedMesh rm = refine_mesh(ex, st, ci, nullptr, nullptr, cp.face_limit(), cp.vertex_limit());
 
     Array<uint32_t> keep(mem, rm.face_count);
     uint32_t* kp = keep.data();

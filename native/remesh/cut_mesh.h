@@ -97,8 +97,8 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const vec3* pos = rest_space ? st.rest.data() : st.x.data();  // then the snapped nodes' (below)
     // Below a hair's breadth a crossing must snap, or it would make a
     // zero-length edge; the face margin likewise keeps face CutPoints inside.
-    const float snap = fmaxf(cp.snap, 1e-3f);
-    const float margin = fminf(fmaxf(cp.face_margin, 0.01f), 0.3f);
+    const float snap = cp.snap_used();
+    const float margin = cp.face_margin_used();
 
     Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, F + 1);
     Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
@@ -142,8 +142,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     }
 
     const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped, cp.max_faces ? cp.max_faces : kNone,
-                                 cp.max_vertices ? cp.max_vertices : kNone);
+    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped, cp.face_limit(), cp.vertex_limit());
     ex.stamp(kCutRefined);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
     ex.stamp(kCutRefinedTopology);
