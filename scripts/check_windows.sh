@@ -20,7 +20,7 @@ BUILD=${BUILD_DIR:-build-win}
 mkdir -p "$BUILD/deps"
 rm -rf "$BUILD/deps/catch2" && cp -r /usr/include/catch2 "$BUILD/deps/"
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_TOOLCHAIN_FILE=cmake/toolchains/mingw-w64-x86_64.cmake \
-  -DCMAKE_BUILD_TYPE=Release -DTC_WITH_CUDA=OFF -DTC_BUILD_PYTHON=OFF -DTC_BUILD_SAMPLES=OFF \
+  -DCMAKE_BUILD_TYPE=Release -DTC_WITH_CUDA=OFF -DTC_BUILD_PYTHON=OFF -DTC_BUILD_CSHARP=OFF -DTC_BUILD_SAMPLES=OFF \
   -DTC_CATCH2_DIR="$PWD/$BUILD/deps" >"$BUILD/configure.log"
 cmake --build "$BUILD" -j "$(nproc)" --target tearcloth capi_tests
 dll="$BUILD/tearcloth.dll"

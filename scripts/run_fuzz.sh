@@ -20,7 +20,7 @@ dpkg -s libclang-rt-dev >/dev/null 2>&1 || ls /usr/lib/llvm-*/lib/clang/*/lib/*/
 BUILD=${BUILD_DIR:-build-fuzz}
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTC_WITH_CUDA=OFF \
   -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DTC_SANITIZE=address,undefined -DTC_FUZZ=ON \
-  -DTC_BUILD_PYTHON=OFF -DTC_BUILD_SAMPLES=OFF
+  -DTC_BUILD_PYTHON=OFF -DTC_BUILD_CSHARP=OFF -DTC_BUILD_SAMPLES=OFF
 cmake --build "$BUILD" -j "$(nproc)" --target fuzz_capi
 mkdir -p "$BUILD/corpus"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1

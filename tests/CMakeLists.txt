@@ -54,7 +54,7 @@ endif()
 # build's library (tests/unity_check/check.sh).
 find_program(TC_MCS_FOR_UNITY mcs)
 find_program(TC_MONO_FOR_UNITY mono)
-if(TC_MCS_FOR_UNITY AND TC_MONO_FOR_UNITY)
+if(TC_BUILD_CSHARP AND TC_MCS_FOR_UNITY AND TC_MONO_FOR_UNITY)
   add_test(NAME unity_check COMMAND sh ${CMAKE_SOURCE_DIR}/tests/unity_check/check.sh)
   set_tests_properties(unity_check PROPERTIES ENVIRONMENT "TEARCLOTH_LIB_DIR=$<TARGET_FILE_DIR:tearcloth>")
 endif()
