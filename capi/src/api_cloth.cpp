@@ -238,12 +238,15 @@ TC_API tc_status tc_cloth_read_mesh(const tc_cloth* cloth, const tc_mesh_buffers
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(buffers);
-        if (buffers->struct_size < sizeof(tc_mesh_buffers))
+        // the struct as 1.4 made it; a later one may grow past it
+        constexpr uint32_t kSize14 = uint32_t(offsetof(tc_mesh_buffers, indices) + sizeof(uint32_t*));
+        if (buffers->struct_size < kSize14)
             return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_read_mesh: buffers->struct_size " +
-                                                   std::to_string(buffers->struct_size) + " is smaller than tc_mesh_buffers (" +
-                                                   std::to_string(sizeof(tc_mesh_buffers)) +
-                                                   "): fill it with tc_mesh_buffers_init first");
-        const tc_mesh_buffers& b = *buffers;
+                                                   std::to_string(buffers->struct_size) +
+                                                   " is smaller than tc_mesh_buffers of version 1.4 (" +
+                                                   std::to_string(kSize14) + "): fill it with tc_mesh_buffers_init first");
+        tc_mesh_buffers b{};
+        std::memcpy(&b, buffers, buffers->struct_size < sizeof b ? buffers->struct_size : sizeof b);
         const uint32_t nv = co->impl->vertex_count(), ni = 3 * co->impl->face_count();
         if (out_vertex_count) *out_vertex_count = nv;
         if (out_index_count) *out_index_count = ni;

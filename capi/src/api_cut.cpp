@@ -79,10 +79,12 @@ TC_API tc_status tc_cloth_read_events(const tc_cloth* cloth, tc_cloth_events* ou
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_events);
         const uint32_t size = out_events->struct_size;
-        if (size < sizeof(tc_cloth_events))
+        // the struct as 1.3 made it: a later, bigger one still takes the old hosts' size
+        constexpr uint32_t kSize13 = uint32_t(offsetof(tc_cloth_events, faces_cut) + sizeof(uint64_t));
+        if (size < kSize13)
             return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_read_events: struct_size " + std::to_string(size) +
                                                    " is smaller than tc_cloth_events of version 1.3 (" +
-                                                   std::to_string(sizeof(tc_cloth_events)) + ")");
+                                                   std::to_string(kSize13) + ")");
         tc_cloth_events e{};
         e.struct_size = uint32_t(sizeof e);
         e.cuts = co->impl->cuts();
@@ -91,7 +93,8 @@ TC_API tc_status tc_cloth_read_events(const tc_cloth* cloth, tc_cloth_events* ou
         e.topology_changes = co->impl->topology_changes();
         e.pieces = co->impl->pieces(nullptr);
         e.faces_cut = co->impl->faces_cut_total();
-        std::memcpy(out_events, &e, sizeof e);  // a newer host's larger struct keeps its tail
+        // an older host's struct gets what it holds, a newer one's keeps its tail
+        std::memcpy(out_events, &e, size < sizeof e ? size : sizeof e);
         out_events->struct_size = size;
         return TC_OK;
     });
