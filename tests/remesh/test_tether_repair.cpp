@@ -14,6 +14,11 @@ using namespace tct;
 
 namespace {
 
+template <class T>
+bool bit_same(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+
 struct Pair {
     std::unique_ptr<tc::Cloth> repaired, rebuilt;
 };
@@ -45,9 +50,8 @@ void step_and_compare(Pair& p, const std::string& where) {
     const tc::ClothSnapshot a = p.repaired->snapshot(), b = p.rebuilt->snapshot();
     ASSERT_TRUE(a.tether_anchor.empty() || a.tether_anchor.size() == a.rest.size()) << where;
     ASSERT_EQ(a.tether_anchor, b.tether_anchor) << where;
-    ASSERT_EQ(0, std::memcmp(a.tether_length.data(), b.tether_length.data(), a.tether_length.size() * sizeof(float)))
-        << where;
-    ASSERT_EQ(0, std::memcmp(a.x.data(), b.x.data(), a.x.size() * sizeof(vec3))) << where;
+    ASSERT_TRUE(bit_same(a.tether_length, b.tether_length)) << where;
+    ASSERT_TRUE(bit_same(a.x, b.x)) << where;
 }
 
 void cut_both(Pair& p, const std::vector<vec3>& stroke, float blade) {
