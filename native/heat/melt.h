@@ -63,10 +63,8 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
         es[e] = isoline_crossing(T[edges[2 * e]], T[edges[2 * e + 1]], tm, snap, t);
         etp[e] = t;
     });
-    face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), edges, es, etp, st.rest.data(),
-                 SegmentsView{nullptr, nullptr, 0}, margin, code.data(), fbary.data());
-    edge_cut_bits(ex, E, edges, st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(), code.data(),
-                  ebits.data());
+    codes_from_crossings(ex, st, es, etp, st.rest.data(), SegmentsView{nullptr, nullptr, 0}, margin, code.data(),
+                         fbary.data(), ebits.data());
     const CutInfo ci{es, etp, ebits.data(), code.data(), fbary.data()};
     RefinedMesh rm = refine_mesh(ex, st, ci, nullptr, nullptr, cp.face_limit(), cp.vertex_limit());
 

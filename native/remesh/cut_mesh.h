@@ -118,10 +118,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
                    KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
     keep_off_boundaries(ex, st, moved.data(), est.data(), et.data());
     ex.stamp(kCutCrossings);
-    face_cutinfo(ex, F, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), est.data(), et.data(), pos,
-                 segs, margin, code.data(), fbary.data());
-    edge_cut_bits(ex, E, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(), st.topo.face_edges.data(),
-                  code.data(), ebits.data());
+    codes_from_crossings(ex, st, est.data(), et.data(), pos, segs, margin, code.data(), fbary.data(), ebits.data());
     Array<uint32_t> cutflag(mem, F);
     uint32_t* cf = cutflag.data();
     const uint32_t* cd = code.data();

@@ -9,6 +9,7 @@
 // Out: #F codes, #F by 3 barycentric coordinates of the face CutPoint.
 #pragma once
 
+#include "core/cloth_state.h"
 #include "core/math.h"
 #include "core/topology.h"
 #include "remesh/cut_codes.h"
@@ -213,6 +214,20 @@ void edge_cut_bits(Ex& ex, uint32_t E, const uint32_t* edges, const uint32_t* ed
         }
         bits[e] = b;
     });
+}
+
+// What a cut (a knife's or the melt isoline's) does to each face and edge,
+// from its edge crossings: the face codes and CutPoint weights (#F, #F by 3),
+// then the edges' cut bits (#E), in the order both need. pos: the node
+// positions the crossings were found on.
+template <class Ex>
+void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_status, const float* edge_t,
+                          const vec3* pos, SegmentsView segs, float margin, uint32_t* code, float* face_bary,
+                          uint32_t* edge_bits) {
+    face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), edge_status,
+                 edge_t, pos, segs, margin, code, face_bary);
+    edge_cut_bits(ex, st.topo.edge_count, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(),
+                  st.topo.face_edges.data(), code, edge_bits);
 }
 
 }  // namespace tc
