@@ -1,6 +1,6 @@
 # Test suites. Each suite picks its backend from the environment variable
 # TC_TEST_BACKEND ("cpu", the default, or "cuda"), so that the same suites run
-# on a machine without a GPU and on a real GPU (tests/gpu/run_gpu_tests.sh).
+# on a machine without a GPU and on a real GPU (scripts/gpu_validate.sh).
 
 # GoogleTest: the system's, or sources in TC_DEPS_DIR/googletest.
 find_package(GTest QUIET)

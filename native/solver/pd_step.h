@@ -239,7 +239,7 @@ TC_HD TC_INLINE void substep_end(const SubstepView& q, const vec3* xf, uint32_t 
 // whole frame of substeps can be captured as one CUDA graph. Vertices whose
 // position turns non-finite or whose speed passes p.max_speed are flagged in
 // w.bad (which the caller clears and checks once per frame: see pd_check).
-// w.ensure() must have run. (backends/pd_frame_cuda.cuh runs the same element
+// w.ensure() must have run. (backends/pd_frame_persistent.cuh runs the same element
 // functions as one persistent kernel a frame.)
 template <class Ex>
 void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col,
