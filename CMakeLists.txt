@@ -69,6 +69,7 @@ find_package(Threads REQUIRED)
 # API) and a static archive that the native tests link to reach internals.
 set(TC_NATIVE_SOURCES
   native/core/host_mesh.cpp
+  native/core/memory.cpp
   native/topology/validate_mesh.cpp
   native/exec/thread_pool.cpp
   native/remesh/knife.cpp

@@ -253,8 +253,10 @@ TC_API void tc_cloth_destroy(tc_cloth* cloth);
  * creation); positions, velocities, pins and forces are kept. */
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc);
 
-/* Advances by dt seconds (1e-6 <= dt <= 1), in desc.substeps substeps. On
- * TC_ERROR_DIVERGED the cloth is restored to its state before the call: a
+/* Advances by dt seconds (1e-6 <= dt <= 1), in desc.substeps substeps. All
+ * or nothing: a step that fails (TC_ERROR_OUT_OF_MEMORY in a tear or melt, a
+ * device error, a divergence) leaves the cloth, its temperatures and its
+ * counters as they were before the call. On TC_ERROR_DIVERGED a
  * speed passed desc.max_speed or a number left float range (a pin moved
  * kilometres in one step, a pull of 1e10 N, a stiffness near FLT_MAX). Such
  * inputs are accepted, and every step with them is refused this way until

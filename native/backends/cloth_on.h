@@ -142,6 +142,23 @@ T read_one(const Array<T>& a, uint32_t i) {
 
 template <class Ex>
 class ClothOn final : public Cloth {
+    // What a step changes, kept until it has succeeded. x and v are kept by
+    // pd_begin (StepScratch::x_frame, v_frame); temperatures and shrink,
+    // which heat writes in place, are copied within the backend's memory
+    // (no host sync); a state or constraints replaced by a melt, a tear or
+    // new rest frames are moved aside, not copied; the rest are host values.
+    struct StepUndo {
+        bool state_kept = false, con_kept = false, heat_kept = false;
+        ClothState state;  // the state before its first replacement this step
+        Constraints con;   // the constraints before new rest frames replaced them
+        CrackTips::Saved tips;
+        uint64_t version;
+        uint32_t tears, melts, fresh_limit, tethers_kept_ids;
+        bool tethers_dirty, tethers_cut;
+        float tear_budget;
+        vec3 refused_start;
+    };
+
 public:
     ClothOn(Ex& ex, const HostMesh& m, const SolverParams& sp, const CutParams& cp)
         : ex_(ex), sp_(sp), cp_(cp), anchor_(choose_anchor(m.positions)), st_(upload_state(ex, m, sp, anchor_)),
@@ -176,7 +193,9 @@ public:
     // a cloth of this size (pd_frame_persistent), else as one recorded
     // sequence of launches (one CUDA graph, re-recorded only when buffers, dt
     // or parameters change); then one check for divergence, the step's only
-    // host sync.
+    // host sync; then heat and tears. All or nothing: a step that fails at
+    // any point (divergence, out of memory in a melt or a tear, a device
+    // error) leaves the cloth as it was before it (StepUndo).
     void step(float dt) override {
         if (st_.face_count == 0) return;  // everything melted
         const uint32_t n = sp_.substeps ? sp_.substeps : 1;
@@ -184,18 +203,24 @@ public:
         Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
         SolverParams local = sp_;
         local.ground_height -= anchor_.y;
-        const Tethers* teth = tethers();  // timed on its own (last_tether_seconds)
+        const Tethers* teth = tethers();  // timed on its own (last_tether_seconds); a failure changes nothing
         ex_.stamp(kStepBegin);
-        pd_begin(ex_, st_, scratch_);
-        if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth))
-            ex_.run_graph(graph_, graph_key(h), [&] {
-                for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col, teth);
-            });
-        pd_check(ex_, st_, scratch_);
-        ex_.stamp(kStepEnd);
-        step_seconds_ = ex_.seconds(kStepBegin, kStepEnd);
-        if (heat_on_) heat(dt);
-        if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt);
+        pd_begin(ex_, st_, scratch_);  // keeps x and v for a rollback
+        StepUndo undo = begin_undo();
+        try {
+            if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth))
+                ex_.run_graph(graph_, graph_key(h), [&] {
+                    for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col, teth);
+                });
+            pd_check(ex_, st_, scratch_);
+            ex_.stamp(kStepEnd);
+            step_seconds_ = ex_.seconds(kStepBegin, kStepEnd);
+            if (heat_on_) heat(dt, undo);
+            if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt, undo);
+        } catch (...) {
+            roll_back(undo);
+            throw;
+        }
     }
 
     // A quarter of the mean vertex mass at creation (SolverParams::pull_mass_floor).
@@ -206,10 +231,9 @@ public:
 
     // A melt, unless it would pass the face budget (then the hot part stays
     // until it fits: false).
-    bool melt_within_budget() {
+    bool melt_within_budget(StepUndo& undo) {
         try {
-            ClothState out = melt(ex_, st_, sp_, cp_);  // with new constraints for the shrink too
-            st_ = std::move(out);
+            replace_state(melt(ex_, st_, sp_, cp_), undo);  // with new constraints for the shrink too
         } catch (const Error& e) {
             if (e.status() != Status::budget) throw;
             return false;
@@ -222,16 +246,14 @@ public:
 
     // Diffusion and cooling, then shrinking, then what that leaves to do
     // (heat_pending: one host sync): a melt, or new rest frames.
-    void heat(float dt) {
+    void heat(float dt, StepUndo& undo) {
         ex_.stamp(kHeatBegin);
+        keep_heat(undo);
         heat_diffusion(ex_, st_, heat_, HeatSourcesView{heat_sources_.data(), uint32_t(heat_source_count_)}, sp_, dt);
         heat_shrink(ex_, st_, sp_);
         const uint32_t due = heat_pending(ex_, st_, heat_flags_, sp_);
-        if (due == kHeatMelt && !melt_within_budget()) {
-            st_.con = build_constraints(ex_, st_, sp_);  // the shrink's new frames, without the melt
-        } else if (due == kHeatNewFrames) {
-            st_.con = build_constraints(ex_, st_, sp_);
-        }
+        if ((due == kHeatMelt && !melt_within_budget(undo)) || due == kHeatNewFrames)
+            replace_constraints(build_constraints(ex_, st_, sp_), undo);  // the shrink's new frames
         if (due != kHeatNothing) {
             ++version_;
             tethers_dirty_ = true;  // new topology, or the paths shrank
@@ -293,7 +315,7 @@ public:
     // where no tip is loaded, a new crack starts at the face stretched most.
     // Each tear is a cut in the rest shape (the local frame: no anchor shift)
     // from a vertex; its far end is the crack's new tip.
-    void tear(float dt) {
+    void tear(float dt, StepUndo& undo) {
         const float step = edge_;
         const float cap = step * float(sp_.tear_per_step);
         tear_budget_ = fminf(tear_budget_ + sp_.tear_speed * dt, cap);
@@ -308,7 +330,7 @@ public:
             const uint32_t pair = tips_.free_pair();
             CutResult r;
             try {
-                r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.pair_slots(pair));
+                r = cut_mesh(ex_, st_, knife, true, cp_, sp_, timings_, tips_.staged_pair());
             } catch (const Error& e) {
                 if (e.status() != Status::budget) throw;
                 break;  // the cloth has all the faces it may have: no more tears
@@ -321,7 +343,7 @@ public:
                 continue;
             }
             const uint32_t kept_ids = st_.vertex_count;
-            st_ = std::move(r.state);
+            replace_state(std::move(r.state), undo);
             tips_.record(pair, knife.start_vertex == kNone, vec3{0, 0, 0}, true, vec3{0, 0, 0}, TipSpace::tear);
             tear_budget_ -= step;
             ++version_;
@@ -475,7 +497,7 @@ public:
         }
         knife.long_stroke = !knife.screen && polyline_length(knife) >= kLongStrokeEdges * edge_;
         const uint32_t pair = tips_.free_pair();
-        CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.pair_slots(pair));
+        CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.staged_pair());
         if (r.degenerate)
             fail(Status::degenerate_triangle,
                  "the cut would leave a triangle of (near) zero rest area, where the knife folds back on itself "
@@ -539,6 +561,72 @@ public:
     }
 
 private:
+    StepUndo begin_undo() {
+        StepUndo u;
+        u.tips = tips_.save(sp_.tear_strain > 0.0f);  // the slots change only by tears
+        u.version = version_;
+        u.tears = tears_;
+        u.melts = melts_;
+        u.fresh_limit = fresh_limit_;
+        u.tethers_kept_ids = tethers_kept_ids_;
+        u.tethers_dirty = tethers_dirty_;
+        u.tethers_cut = tethers_cut_;
+        u.tear_budget = tear_budget_;
+        u.refused_start = refused_start_;
+        return u;
+    }
+    void replace_state(ClothState&& next, StepUndo& u) {
+        if (!u.state_kept) {
+            u.state = std::move(st_);
+            u.state_kept = true;
+        }
+        st_ = std::move(next);
+    }
+    void replace_constraints(Constraints&& next, StepUndo& u) {
+        if (!u.con_kept && !u.state_kept) {  // a kept state holds the constraints already
+            u.con = std::move(st_.con);
+            u.con_kept = true;
+        }
+        st_.con = std::move(next);
+    }
+    void keep_heat(StepUndo& u) {
+        const uint32_t V = st_.vertex_count;
+        if (heat_undo_.temperature.size() != V) heat_undo_.temperature = Array<float>(ex_.memory(), V);
+        if (heat_undo_.shrink.size() != V) heat_undo_.shrink = Array<float>(ex_.memory(), V);
+        heat_undo_.temperature.copy_from(st_.temperature, V);
+        heat_undo_.shrink.copy_from(st_.shrink, V);
+        u.heat_kept = true;
+    }
+    // Back to the state before the step. Only copies and moves of what was
+    // kept: nothing here allocates.
+    void roll_back(StepUndo& u) noexcept {
+        try {
+            if (u.state_kept) st_ = std::move(u.state);
+            if (u.con_kept) st_.con = std::move(u.con);
+            const uint32_t V = st_.vertex_count;
+            if (u.heat_kept) {
+                st_.temperature.copy_from(heat_undo_.temperature, V);
+                st_.shrink.copy_from(heat_undo_.shrink, V);
+            }
+            st_.x.copy_from(scratch_.x_frame, V);
+            st_.v.copy_from(scratch_.v_frame, V);
+            tips_.restore(u.tips);
+            ex_.sync();
+        } catch (...) {
+            // a device that fails even these copies has lost the context:
+            // the error the step reports already says so
+        }
+        version_ = u.version;
+        tears_ = u.tears;
+        melts_ = u.melts;
+        fresh_limit_ = u.fresh_limit;
+        tethers_kept_ids_ = u.tethers_kept_ids;
+        tethers_dirty_ = u.tethers_dirty;
+        tethers_cut_ = u.tethers_cut;
+        tear_budget_ = u.tear_budget;
+        refused_start_ = u.refused_start;
+    }
+
     // Drops the knife's inner pairs within d of a tip it starts (end 0) or
     // ends (end 1) at: a turn a hair from the tip vertex would put a face
     // CutPoint beside it, and the margin moves that point off the knife.
@@ -628,6 +716,9 @@ private:
     uint32_t cuts_ = 0;
     uint64_t faces_cut_total_ = 0;
     HeatScratch heat_;
+    struct {
+        Array<float> temperature, shrink;
+    } heat_undo_;  // temperatures and shrink before the step's heat (StepUndo)
     Array<HeatSource> heat_sources_;
     size_t heat_source_count_ = 0;
     Array<uint32_t> heat_flags_;

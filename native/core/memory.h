@@ -8,7 +8,17 @@
 #include <utility>
 #include <vector>
 
+#include "core/error.h"
+
 namespace tc {
+
+// Allocation faults, for the tests of the out-of-memory paths: once `after`
+// more allocations have succeeded (in any memory space of the process), every
+// allocation fails with Status::out_of_memory until the fault is cleared
+// (after < 0, the default). One atomic read per allocation when cleared.
+// Process-wide: a test that sets it must not run beside other cloth work.
+void set_allocation_fault(long long after);
+bool allocation_fault_due();
 
 class Memory {
 public:
@@ -17,8 +27,13 @@ public:
     size_t bytes_in_use() const { return in_use_; }
     size_t peak_bytes() const { return peak_; }
     void reset_peak() { peak_ = in_use_; }
-    // Throws tc::Error(Status::out_of_memory) when the space is exhausted.
-    virtual void* allocate(size_t bytes) = 0;
+    // Throws tc::Error(Status::out_of_memory) when the space is exhausted
+    // (or an allocation fault is due).
+    void* allocate(size_t bytes) {
+        if (allocation_fault_due())
+            fail(Status::out_of_memory, "allocation of " + std::to_string(bytes) + " bytes failed (an injected fault)");
+        return allocate_bytes(bytes);
+    }
     virtual void deallocate(void* p) noexcept = 0;
     virtual void to_space(void* dst, const void* host_src, size_t bytes) = 0;
     virtual void to_host(void* host_dst, const void* src, size_t bytes) const = 0;
@@ -31,6 +46,7 @@ public:
     virtual bool is_host() const = 0;
 
 protected:
+    virtual void* allocate_bytes(size_t bytes) = 0;
     void count_alloc(size_t bytes) {
         in_use_ += bytes;
         if (in_use_ > peak_) peak_ = in_use_;

@@ -23,7 +23,7 @@ namespace tc {
 class HostMemory final : public Memory {
 public:
     // Each block carries its size in a 16-byte header, for the accounting.
-    void* allocate(size_t bytes) override {
+    void* allocate_bytes(size_t bytes) override {
         char* p = static_cast<char*>(std::malloc(bytes + 16));
         if (!p) fail(Status::out_of_memory, "host allocation of " + std::to_string(bytes) + " bytes failed");
         std::memcpy(p, &bytes, sizeof(size_t));

@@ -38,7 +38,7 @@ public:
     explicit DeviceMemory(cudaStream_t s) : stream_(s) {}
     ~DeviceMemory() override { release_cache(); }
 
-    void* allocate(size_t bytes) override {
+    void* allocate_bytes(size_t bytes) override {
         const size_t size = bin_size(bytes);
         void* p = nullptr;
         auto it = cache_.find(size);

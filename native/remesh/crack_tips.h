@@ -7,10 +7,11 @@
 // starts (or ends) exactly at that stroke's tip vertex, wherever the cloth has
 // moved since.
 //
-// The tip vertices live in the backend's memory (slots a cut writes, in
-// pairs: its start and its end); the host keeps only the points the host
-// gave, so a cut costs no extra host sync; a stroke that goes on from a tip
-// reads the tip's vertex and position once.
+// The tip vertices live in the backend's memory (slots in pairs: a cut's
+// start and its end); the host keeps only the points the host gave, so a cut
+// costs no extra host sync; a stroke that goes on from a tip reads the tip's
+// vertex and position once. A cut writes its pair into a staging pair, which
+// record() commits, so a cut that fails or is refused changes no slot.
 #pragma once
 
 #include <cmath>
@@ -33,6 +34,8 @@ public:
     void init(Memory& mem) {
         ids_ = Array<uint32_t>(mem, kSlots);
         ids_.upload(std::vector<uint32_t>(kSlots, kNone));
+        staged_ = Array<uint32_t>(mem, 2);
+        saved_ids_ = Array<uint32_t>(mem, kSlots);
         clear();
     }
     // Every tip forgotten (vertex ids changed: a melt).
@@ -73,13 +76,16 @@ public:
         return best;
     }
     // The pair's slots in the backend's memory, for cut_mesh to write.
-    uint32_t* pair_slots(uint32_t p) { return ids_.data() + 2 * p; }
+    // Where a cut writes its two tips (cut_mesh's tips_out); record() moves
+    // them into pair p.
+    uint32_t* staged_pair() { return staged_.data(); }
     const uint32_t* slots() const { return ids_.data(); }
 
     // After a cut that wrote pair p: the tips at its ends, where an end was
     // not given as a vertex. A slot the cut left empty (the end lay outside
     // the cloth) is found empty when it is first read, and dropped then.
     void record(uint32_t p, bool start, vec3 start_point, bool end, vec3 end_point, TipSpace space) {
+        ids_.memory()->within(ids_.data() + 2 * p, staged_.data(), 2 * sizeof(uint32_t));
         ++clock_;
         rec_[2 * p] = Record{start_point, space, start, clock_};
         rec_[2 * p + 1] = Record{end_point, space, end, clock_};
@@ -123,8 +129,35 @@ private:
         bool live = false;
         uint64_t age = 0;
     };
+
+public:
+    // What a step may change (tears record and consume tips, a melt forgets
+    // them), kept so that a failing step changes nothing. The slots are
+    // copied within the backend's memory: no host sync.
+    struct Saved {
+        Record rec[kSlots];
+        uint64_t clock = 0;
+        bool held_live = false, slots = false;
+    };
+    Saved save(bool with_slots) {
+        if (with_slots) saved_ids_.copy_from(ids_, kSlots);
+        Saved s;
+        s.slots = with_slots;
+        for (uint32_t i = 0; i < kSlots; ++i) s.rec[i] = rec_[i];
+        s.clock = clock_;
+        s.held_live = held_live_;
+        return s;
+    }
+    void restore(const Saved& s) {
+        if (s.slots) ids_.copy_from(saved_ids_, kSlots);
+        for (uint32_t i = 0; i < kSlots; ++i) rec_[i] = s.rec[i];
+        clock_ = s.clock;
+        held_live_ = s.held_live;
+    }
+
+private:
     static constexpr size_t kHeldPairs = 64;
-    Array<uint32_t> ids_;
+    Array<uint32_t> ids_, staged_, saved_ids_;
     Record rec_[kSlots];
     uint64_t clock_ = 0;
     Knife held_;
