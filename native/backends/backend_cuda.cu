@@ -4,7 +4,7 @@
 #include <string>
 
 #include "exec/cuda_exec.cuh"
-#include "backends/pd_frame_persistent.cuh"  // before cloth_on.h: its frame kernel overload
+#include "backends/pd_frame_persistent.cuh"  // the frame kernel CudaExec::kHasFrameKernel promises
 #include "backends/cloth_on.h"
 
 namespace tc {

@@ -208,10 +208,10 @@ public:
         pd_begin(ex_, st_, scratch_);  // keeps x and v for a rollback
         StepUndo undo = begin_undo();
         try {
-            if (!pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth))
-                ex_.run_graph(graph_, graph_key(h), [&] {
-                    for (uint32_t i = 0; i < n; ++i) pd_substep(ex_, st_, scratch_, local, h, col, teth);
-                });
+            bool framed = false;  // one kernel for the whole frame: only where the backend has one
+            if constexpr (Ex::kHasFrameKernel) framed = pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth);
+            if (!framed)
+                ex_.run_graph(graph_, graph_key(h), [&] { pd_substeps(ex_, st_, scratch_, local, h, n, col, teth); });
             pd_check(ex_, st_, scratch_);
             ex_.stamp(kStepEnd);
             step_seconds_ = ex_.seconds(kStepBegin, kStepEnd);

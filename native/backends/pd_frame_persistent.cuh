@@ -1,6 +1,6 @@
 // pd_frame_persistent.cuh - a whole frame of substeps as one cooperative
-// kernel on the CUDA backend: every phase of pd_substep (the same element
-// functions of pd_step.h, in the same order) runs as a grid-stride loop, the
+// kernel on the CUDA backend: it walks the phases of SubstepSchedule
+// (solver/pd_step.h), as pd_substeps does, each as a grid-stride loop, the
 // phases separated by grid-wide barriers. A frame as launches is about 180
 // short kernels (10 substeps x (2 per iteration x 8 + 2)), and on a cloth of
 // tens of thousands of faces each is bound by launch latency, not by memory;
@@ -24,22 +24,10 @@ namespace tc {
 __global__ inline void tc_pd_frame_kernel(SubstepView q, uint32_t substeps) {
     cooperative_groups::grid_group grid = cooperative_groups::this_grid();
     const uint32_t tid = blockIdx.x * blockDim.x + threadIdx.x, stride = gridDim.x * blockDim.x;
-    const SolverParams& p = q.p;
-    for (uint32_t s = 0; s < substeps; ++s) {
-        for (uint32_t i = tid; i < q.V; i += stride) substep_begin(q, i);
-        grid.sync();
-        float omega = 1.0f;
-        uint32_t prev = 0, cur = 1, next = 2;
-        for (uint32_t k = 0; k < p.iterations; ++k) {
-            omega = chebyshev_omega(k, p.chebyshev_delay, p.chebyshev_rho, omega);
-            iterate_buffers(k, prev, cur, next);
-            for (uint32_t id = tid; id < q.F + q.E; id += stride) element_terms(q, q.buf[cur], id);
-            grid.sync();
-            for (uint32_t i = tid; i < q.V; i += stride) vertex_update(q, q.buf[cur], q.buf[prev], q.buf[next], omega, i);
-            grid.sync();
-        }
-        iterate_buffers(p.iterations, prev, cur, next);
-        for (uint32_t i = tid; i < q.V; i += stride) substep_end(q, q.buf[cur], i);
+    SubstepSchedule schedule(q.p, substeps);
+    for (PhaseStep s; schedule.next(s);) {
+        const uint32_t n = phase_items(q, s.phase);
+        for (uint32_t i = tid; i < n; i += stride) run_phase_item(q, s, i);
         grid.sync();
     }
 }

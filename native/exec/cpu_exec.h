@@ -48,6 +48,8 @@ public:
 class CpuExec {
 public:
     static constexpr bool is_device = false;
+    // No kernel runs a whole frame of substeps (solver/pd_step.h, SubstepSchedule).
+    static constexpr bool kHasFrameKernel = false;
     // Timing slots: one per Stamp (exec/stamps.h).
     static constexpr int kStampSlots = kStampCount;
     void activate() const {}

@@ -130,6 +130,8 @@ __global__ inline void tc_scan_total_kernel(const uint32_t* last_in, const uint3
 class CudaExec {
 public:
     static constexpr bool is_device = true;
+    // A small cloth's frame runs as one kernel (backends/pd_frame_persistent.cuh).
+    static constexpr bool kHasFrameKernel = true;
 
     CudaExec(int device, cudaStream_t stream) : device_(device), stream_(stream), mem_(stream) {
         TC_CUDA(cudaMallocHost(&pinned_, 64));

@@ -235,40 +235,105 @@ TC_HD TC_INLINE void substep_end(const SubstepView& q, const vec3* xf, uint32_t 
     if (!is_finite(xi) || !is_finite(vi) || dot(vi, vi) > p.max_speed * p.max_speed) q.bad[i] = 1u;
 }
 
-// One substep of dt, as a sequence of launches (one per phase), so that a
-// whole frame of substeps can be captured as one CUDA graph. Vertices whose
-// position turns non-finite or whose speed passes p.max_speed are flagged in
-// w.bad (which the caller clears and checks once per frame: see pd_check).
-// w.ensure() must have run. (backends/pd_frame_persistent.cuh runs the same element
-// functions as one persistent kernel a frame.)
-template <class Ex>
-void pd_substep(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, Colliders col,
-                const Tethers* tethers = nullptr) {
-    const SubstepView q = substep_view(st, w, p, dt, col, tethers);
-    ex.for_each(q.V, [=] TC_HD(uint32_t i) { substep_begin(q, i); });
-    float omega = 1.0f;
-    uint32_t prev = 0, cur = 1, next = 2;
-    for (uint32_t k = 0; k < p.iterations; ++k) {
-        omega = chebyshev_omega(k, p.chebyshev_delay, p.chebyshev_rho, omega);
-        iterate_buffers(k, prev, cur, next);
-        const vec3 *xc = q.buf[cur], *xp = q.buf[prev];
-        vec3* xn = q.buf[next];
-        const float om = omega;
-        ex.for_each(q.F + q.E, [=] TC_HD(uint32_t id) { element_terms(q, xc, id); });
-        ex.for_each(q.V, [=] TC_HD(uint32_t i) { vertex_update(q, xc, xp, xn, om, i); });
+// The substep schedule, written once: the phases of a frame in order, each
+// over all its items, with a barrier after each. Per substep: begin (over the
+// vertices), then per iteration the element terms (faces and edges) and the
+// vertex update, then end (vertices). Both drivers walk it: pd_substeps (one
+// launch a phase, recorded as one CUDA graph a frame on CUDA) and the CUDA
+// frame kernel (backends/pd_frame_persistent.cuh: grid-stride loops between
+// grid-wide barriers). Whether a backend has a frame kernel is its
+// executor's kHasFrameKernel.
+enum class SubstepPhase : uint8_t { begin, elements, vertices, end };
+
+struct PhaseStep {
+    SubstepPhase phase;
+    uint32_t prev, cur, next;  // the Chebyshev iterates it reads and writes (iterate_buffers)
+    float omega;               // the Chebyshev weight of the iteration (vertices)
+};
+
+class SubstepSchedule {
+public:
+    TC_HD SubstepSchedule(const SolverParams& p, uint32_t substeps)
+        : iterations_(p.iterations), delay_(p.chebyshev_delay), rho_(p.chebyshev_rho), substeps_(substeps) {}
+    // The next phase; false after the last substep's end.
+    TC_HD bool next(PhaseStep& out) {
+        if (substep_ >= substeps_) return false;
+        out.omega = omega_;
+        if (stage_ == kBegin) {
+            out.phase = SubstepPhase::begin;
+            iterate_buffers(0, out.prev, out.cur, out.next);
+            omega_ = 1.0f;
+            iteration_ = 0;
+            stage_ = kElements;
+        } else if (iteration_ < iterations_ && stage_ == kElements) {
+            omega_ = chebyshev_omega(iteration_, delay_, rho_, omega_);
+            out.phase = SubstepPhase::elements;
+            out.omega = omega_;
+            iterate_buffers(iteration_, out.prev, out.cur, out.next);
+            stage_ = kVertices;
+        } else if (iteration_ < iterations_) {
+            out.phase = SubstepPhase::vertices;
+            iterate_buffers(iteration_, out.prev, out.cur, out.next);
+            stage_ = kElements;
+            ++iteration_;
+        } else {
+            out.phase = SubstepPhase::end;
+            iterate_buffers(iterations_, out.prev, out.cur, out.next);
+            stage_ = kBegin;
+            ++substep_;
+        }
+        return true;
     }
-    iterate_buffers(p.iterations, prev, cur, next);
-    const vec3* xf = q.buf[cur];
-    ex.for_each(q.V, [=] TC_HD(uint32_t i) { substep_end(q, xf, i); });
+
+private:
+    enum : uint8_t { kBegin, kElements, kVertices };
+    uint32_t iterations_, delay_;
+    float rho_;
+    uint32_t substeps_, substep_ = 0, iteration_ = 0;
+    float omega_ = 1.0f;
+    uint8_t stage_ = kBegin;
+};
+
+// The items a phase runs over.
+TC_HD TC_INLINE uint32_t phase_items(const SubstepView& q, SubstepPhase ph) {
+    return ph == SubstepPhase::elements ? q.F + q.E : q.V;
 }
 
-// A frame as one kernel where the backend has one for this cloth (CUDA:
-// backends/pd_frame_persistent.cuh); elsewhere false, and the caller runs the
-// substeps as launches.
+// Item i of a phase (the frame kernel's dispatch; pd_substeps launches each
+// phase's function on its own).
+TC_HD TC_INLINE void run_phase_item(const SubstepView& q, const PhaseStep& s, uint32_t i) {
+    switch (s.phase) {
+        case SubstepPhase::begin: substep_begin(q, i); break;
+        case SubstepPhase::elements: element_terms(q, q.buf[s.cur], i); break;
+        case SubstepPhase::vertices: vertex_update(q, q.buf[s.cur], q.buf[s.prev], q.buf[s.next], s.omega, i); break;
+        case SubstepPhase::end: substep_end(q, q.buf[s.cur], i); break;
+    }
+}
+
+// A frame of substeps of dt each, as a sequence of launches (one per phase of
+// SubstepSchedule), so that a whole frame can be captured as one CUDA graph.
+// Vertices whose position turns non-finite or whose speed passes
+// p.max_speed are flagged in w.bad (which the caller clears and checks once
+// per frame: see pd_check). w.ensure() must have run.
 template <class Ex>
-bool pd_frame_persistent(Ex&, ClothState&, StepScratch&, const SolverParams&, float, uint32_t, Colliders,
-                         const Tethers*) {
-    return false;
+void pd_substeps(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, uint32_t substeps,
+                 Colliders col, const Tethers* tethers = nullptr) {
+    const SubstepView q = substep_view(st, w, p, dt, col, tethers);
+    SubstepSchedule schedule(p, substeps);
+    for (PhaseStep s; schedule.next(s);) {
+        const vec3 *xc = q.buf[s.cur], *xp = q.buf[s.prev];
+        vec3* xn = q.buf[s.next];
+        const float om = s.omega;
+        const uint32_t n = phase_items(q, s.phase);
+        switch (s.phase) {
+            case SubstepPhase::begin: ex.for_each(n, [=] TC_HD(uint32_t i) { substep_begin(q, i); }); break;
+            case SubstepPhase::elements: ex.for_each(n, [=] TC_HD(uint32_t id) { element_terms(q, xc, id); }); break;
+            case SubstepPhase::vertices:
+                ex.for_each(n, [=] TC_HD(uint32_t i) { vertex_update(q, xc, xp, xn, om, i); });
+                break;
+            case SubstepPhase::end: ex.for_each(n, [=] TC_HD(uint32_t i) { substep_end(q, xc, i); }); break;
+        }
+    }
 }
 
 // Before a frame's substeps: keeps the state to roll back to and clears the
