@@ -74,99 +74,155 @@ bool has_degenerate_face(Ex& ex, uint32_t F, const uint32_t* faces, const vec3* 
     return F && ex.reduce_max(b, F) != 0;
 }
 
+// The knife in the backend's memory, in one upload: ribbon a, ribbon b,
+// inner segments p, q.
+struct KnifeArrays {
+    Array<vec3> packed;
+    const vec3 *a, *b, *p, *q;
+};
 template <class Ex>
-CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_space, const CutParams& cp,
-                   const SolverParams& sp, CutTimings& tm, uint32_t* tips_out = nullptr, bool slide = true) {
-    Memory& mem = ex.memory();
-    const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
-    CutResult res;
-    ex.stamp(kCutBegin);
-
-    // the knife in one upload: ribbon a, ribbon b, inner segments p, q
-    const InnerSegments inner = knife_inner_segments(knife);
-    const std::vector<vec3>&hp = inner.p, &hq = inner.q;
+KnifeArrays upload_knife(Ex& ex, const Knife& knife, const InnerSegments& inner) {
     std::vector<vec3> packed(knife.a);
     packed.insert(packed.end(), knife.b.begin(), knife.b.end());
-    packed.insert(packed.end(), hp.begin(), hp.end());
-    packed.insert(packed.end(), hq.begin(), hq.end());
-    Array<vec3> knife_arr = make_array(mem, packed);
-    const vec3* ka = knife_arr.data();
-    const vec3* kb = ka + knife.a.size();
-    const vec3* ksp = kb + knife.b.size();
-    const vec3* ksq = ksp + hp.size();
-    const vec3* pos = rest_space ? st.rest.data() : st.x.data();  // then the snapped nodes' (below)
-    // Below a hair's breadth a crossing must snap, or it would make a
-    // zero-length edge; the face margin likewise keeps face CutPoints inside.
-    const float snap = cp.snap_used();
-    const float margin = cp.face_margin_used();
+    packed.insert(packed.end(), inner.p.begin(), inner.p.end());
+    packed.insert(packed.end(), inner.q.begin(), inner.q.end());
+    KnifeArrays k;
+    k.packed = make_array(ex.memory(), packed);
+    k.a = k.packed.data();
+    k.b = k.a + knife.a.size();
+    k.p = k.b + knife.b.size();
+    k.q = k.p + inner.p.size();
+    return k;
+}
 
-    Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, F + 1);
-    Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
-    // nodes near a crossing (within kSlideSnap of the edge, farther than a
-    // bend would reach: a CutPoint near a node makes thin faces) slide onto
-    // the knife rather than bend it; then the crossings again, on the
-    // snapped nodes, with the bend's own threshold
-    edge_crossings(ex, E, st.topo.edges.data(), pos,
-                   KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, fmaxf(snap, kSlideSnap),
-                   est.data(), et.data());
+// Where the knife crosses the mesh: per edge the crossing's status and
+// parameter (#E each), per face its code and barycentric CutPoint (#F + 1,
+// #F by 3), per edge whether the cut runs along it (#E); and the nodes slid
+// onto the knife (their attributes, and a #V flag of which moved).
+struct Crossings {
+    Array<uint32_t> edge_status, edge_bits, face_code;
+    Array<float> edge_t, face_bary;
     VertexAttributes snapped;
     Array<uint32_t> moved;
-    const SegmentsView segs = knife_segments_view(knife, inner, ksp, ksq);
-    snap_nodes(ex, st, est.data(), et.data(), segs, pos, snapped, moved, slide);
-    pos = rest_space ? snapped.rest.data() : snapped.x.data();
-    edge_crossings(ex, E, st.topo.edges.data(), pos,
-                   KnifeView{ka, kb, knife.size(), knife.start_vertex, knife.end_vertex}, snap, est.data(), et.data());
-    keep_off_boundaries(ex, st, moved.data(), est.data(), et.data());
-    ex.stamp(kCutCrossings);
-    codes_from_crossings(ex, st, est.data(), et.data(), pos, segs, margin, code.data(), fbary.data(), ebits.data());
-    Array<uint32_t> cutflag(mem, F);
-    uint32_t* cf = cutflag.data();
-    const uint32_t* cd = code.data();
-    const uint32_t* fe = st.topo.face_edges.data();
-    const uint32_t* eb = ebits.data();
-    ex.for_each(F, [=] TC_HD(uint32_t f) {
-        const bool on_edge = eb[fe[3 * f]] | eb[fe[3 * f + 1]] | eb[fe[3 * f + 2]];
-        cf[f] = (FaceCode::has_inner_cut(cd[f]) || on_edge) ? 1u : 0u;
-    });
-    const uint32_t faces_cut = ex.reduce_sum(cf, F);
-    ex.stamp(kCutInfo);
-    if (faces_cut == 0) {
-        tm = CutTimings{};
-        tm.crossings = ex.seconds(kCutBegin, kCutCrossings);
-        tm.cutinfo = ex.seconds(kCutCrossings, kCutInfo);
-        tm.total = ex.seconds(kCutBegin, kCutInfo);
-        return res;  // the knife missed: nothing changes
+    CutInfo info() const {
+        return CutInfo{edge_status.data(), edge_t.data(), edge_bits.data(), face_code.data(), face_bary.data()};
     }
+};
 
-    const CutInfo ci{est.data(), et.data(), ebits.data(), code.data(), fbary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, tips_out, &snapped, cp.face_limit(), cp.vertex_limit());
-    ex.stamp(kCutRefined);
-    Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
-    ex.stamp(kCutRefinedTopology);
-    WedgeMap wm = node_wedges(ex, V, rm, rt, tips_out);
-    ex.stamp(kCutWedges);
+// Nodes near a crossing (within kSlideSnap of the edge, farther than a bend
+// would reach: a CutPoint near a node makes thin faces) slide onto the knife
+// rather than bend it; then the crossings again, on the slid nodes, with the
+// bend's own threshold (below a hair's breadth a crossing must snap, or it
+// would make a zero-length edge), and the face codes from them.
+template <class Ex>
+Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const KnifeArrays& k,
+                         const SegmentsView& segs, bool rest_space, const CutParams& cp, bool slide) {
+    Memory& mem = ex.memory();
+    const uint32_t F = st.face_count, E = st.topo.edge_count;
+    const float snap = cp.snap_used();
+    Crossings c;
+    c.edge_status = Array<uint32_t>(mem, E);
+    c.edge_bits = Array<uint32_t>(mem, E);
+    c.face_code = Array<uint32_t>(mem, F + 1);
+    c.edge_t = Array<float>(mem, E);
+    c.face_bary = Array<float>(mem, 3 * size_t(F));
+    const KnifeView view{k.a, k.b, knife.size(), knife.start_vertex, knife.end_vertex};
+    const vec3* pos = rest_space ? st.rest.data() : st.x.data();
+    edge_crossings(ex, E, st.topo.edges.data(), pos, view, fmaxf(snap, kSlideSnap), c.edge_status.data(),
+                   c.edge_t.data());
+    snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, slide);
+    pos = rest_space ? c.snapped.rest.data() : c.snapped.x.data();
+    edge_crossings(ex, E, st.topo.edges.data(), pos, view, snap, c.edge_status.data(), c.edge_t.data());
+    keep_off_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
+    ex.stamp(kCutCrossings);
+    codes_from_crossings(ex, st, c.edge_status.data(), c.edge_t.data(), pos, segs, cp.face_margin_used(),
+                         c.face_code.data(), c.face_bary.data(), c.edge_bits.data());
+    return c;
+}
 
-    // final vertex attributes: each copies the refined vertex it came from;
-    // a pull force stays on the original vertex only, pins on every copy
-    ClothState out;
+// The faces the cut goes through or along: the count a cut reports.
+template <class Ex>
+uint32_t count_cut_faces(Ex& ex, const ClothState& st, const Crossings& c) {
+    const uint32_t F = st.face_count;
+    Array<uint32_t> cut(ex.memory(), F);
+    uint32_t* is_cut = cut.data();
+    const uint32_t* code = c.face_code.data();
+    const uint32_t* face_edges = st.topo.face_edges.data();
+    const uint32_t* along = c.edge_bits.data();
+    ex.for_each(F, [=] TC_HD(uint32_t f) {
+        const bool on_edge = along[face_edges[3 * f]] | along[face_edges[3 * f + 1]] | along[face_edges[3 * f + 2]];
+        is_cut[f] = (FaceCode::has_inner_cut(code[f]) || on_edge) ? 1u : 0u;
+    });
+    return ex.reduce_sum(is_cut, F);
+}
+
+// The new state's vertices: each copies the refined vertex it came from; a
+// pull force stays on the original vertex only, pins on every copy. The
+// vertex budget has its last word here, where the opened nodes have copies.
+template <class Ex>
+void gather_new_vertices(Ex& ex, const RefinedMesh& rm, const WedgeMap& wm, const CutParams& cp, ClothState& out) {
     const uint32_t NV = wm.vertex_count;
-    // the nodes the cut opened have copies now: the vertex budget's last word
     if (cp.max_vertices && NV > cp.max_vertices)
         fail(Status::budget, "the cut would give the cloth " + std::to_string(NV) + " vertices, past its max_vertices (" +
                                   std::to_string(cp.max_vertices) + "); nothing was changed");
     out.vertex_count = NV;
     out.face_count = rm.face_count;
     gather_vertices(ex, rm, wm.source.data(), NV, out);
-    {
-        const uint32_t* orig = wm.is_original.data();
-        vec3* of = out.force.data();
-        ex.for_each(NV, [=] TC_HD(uint32_t i) {
-            if (!orig[i]) of[i] = vec3{0.0f, 0.0f, 0.0f};
-        });
+    const uint32_t* original = wm.is_original.data();
+    vec3* force = out.force.data();
+    ex.for_each(NV, [=] TC_HD(uint32_t i) {
+        if (!original[i]) force[i] = vec3{0.0f, 0.0f, 0.0f};
+    });
+}
+
+template <class Ex>
+CutTimings cut_timings(Ex& ex, bool cut_something) {
+    CutTimings tm;
+    tm.crossings = ex.seconds(kCutBegin, kCutCrossings);
+    tm.cutinfo = ex.seconds(kCutCrossings, kCutInfo);
+    if (!cut_something) {
+        tm.total = ex.seconds(kCutBegin, kCutInfo);
+        return tm;
     }
+    tm.counts_scans = ex.seconds(kCutInfo, kCutCounts);
+    tm.new_nodes = ex.seconds(kCutCounts, kCutNodes);
+    tm.new_faces = ex.seconds(kCutNodes, kCutRefined);
+    tm.mapping = ex.seconds(kCutRefined, kCutWedges);  // refined topology and wedges
+    tm.rebuild = ex.seconds(kCutWedges, kCutEnd);
+    tm.total = ex.seconds(kCutBegin, kCutEnd);
+    return tm;
+}
+
+template <class Ex>
+CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_space, const CutParams& cp,
+                   const SolverParams& sp, CutTimings& tm, uint32_t* tips_out = nullptr, bool slide = true) {
+    const uint32_t V = st.vertex_count;
+    CutResult res;
+    ex.stamp(kCutBegin);
+    const InnerSegments inner = knife_inner_segments(knife);
+    const KnifeArrays k = upload_knife(ex, knife, inner);
+    const SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q);
+    Crossings c = find_crossings(ex, st, knife, k, segs, rest_space, cp, slide);
+    const uint32_t faces_cut = count_cut_faces(ex, st, c);
+    ex.stamp(kCutInfo);
+    if (faces_cut == 0) {
+        tm = cut_timings(ex, false);
+        return res;  // the knife missed: nothing changes
+    }
+
+    RefinedMesh rm = refine_mesh(ex, st, c.info(), tips_out, &c.snapped, cp.face_limit(), cp.vertex_limit());
+    ex.stamp(kCutRefined);
+    Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
+    ex.stamp(kCutRefinedTopology);
+    WedgeMap wm = node_wedges(ex, V, rm, rt, tips_out);
+    ex.stamp(kCutWedges);
+
+    ClothState out;
+    gather_new_vertices(ex, rm, wm, cp, out);
+    const uint32_t NV = out.vertex_count;
     out.faces = std::move(wm.faces);
     if (slide)
-        flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, moved.data(), V,
+        flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, c.moved.data(), V,
                    knife.start_vertex, knife.end_vertex);
     ex.stamp(kCutGathered);
     // Should a face of (near) zero rest area, which creation would refuse,
@@ -180,19 +236,10 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
         return res;
     }
     out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
-    if (slide) smooth_nodes(ex, out, V, moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
+    if (slide) smooth_nodes(ex, out, V, c.moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
     out.con = build_constraints(ex, out, sp);
     ex.stamp(kCutEnd);
-
-    tm.crossings = ex.seconds(kCutBegin, kCutCrossings);
-    tm.cutinfo = ex.seconds(kCutCrossings, kCutInfo);
-    tm.counts_scans = ex.seconds(kCutInfo, kCutCounts);
-    tm.new_nodes = ex.seconds(kCutCounts, kCutNodes);
-    tm.new_faces = ex.seconds(kCutNodes, kCutRefined);
-    tm.mapping = ex.seconds(kCutRefined, kCutWedges);  // refined topology and wedges
-    tm.rebuild = ex.seconds(kCutWedges, kCutEnd);
-    tm.total = ex.seconds(kCutBegin, kCutEnd);
-
+    tm = cut_timings(ex, true);
     res.faces_cut = faces_cut;
     res.state = std::move(out);
     return res;

@@ -25,75 +25,69 @@ TC_HD TC_INLINE void insertion_sort(uint32_t* a, uint32_t n) {
         a[j] = v;
     }
 }
-}  // namespace topo_detail
 
+// The #V + 1 corner offsets and each vertex's corners (in no order yet);
+// cursor: #V + 1 scratch.
 template <class Ex>
-Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count,
-                        bool count_bad_edges = true) {
-    Memory& mem = ex.memory();
-    Topology t;
-    t.vertex_count = vertex_count;
-    t.face_count = face_count;
-    const uint32_t V = vertex_count, C = face_count * 3;
-
-    t.corner_offsets = Array<uint32_t>(mem, V + 1);
-    t.corners = Array<uint32_t>(mem, C);
-    t.face_edges = Array<uint32_t>(mem, C);
-    Array<uint32_t> cursor(mem, V + 1);
-    Array<uint32_t> cand(mem, 2 * size_t(C));
-
+void list_corners(Ex& ex, uint32_t V, const uint32_t* faces, uint32_t C, Topology& t, Array<uint32_t>& cursor) {
     uint32_t* off = t.corner_offsets.data();
     uint32_t* cur = cursor.data();
     uint32_t* corners = t.corners.data();
-    uint32_t* cnd = cand.data();
-
     cursor.set_zero();
     ex.for_each(C, [=] TC_HD(uint32_t c) { atomic_add(&cur[faces[c]], 1u); });
     ex.exclusive_scan_no_total(cur, off, V + 1);  // cur[V] is 0, so off[V] = C
     t.corner_offsets.memory()->within(cur, off, (V + 1) * sizeof(uint32_t));
     ex.for_each(C, [=] TC_HD(uint32_t c) { corners[atomic_add(&cur[faces[c]], 1u)] = c; });
+}
 
-    // Per vertex: order its corners, gather larger neighbours, count unique ones.
-    uint32_t* ecount = cur;  // reuse: cur[v] is no longer needed
+// Per vertex: orders its corners, and lists its larger neighbours (the edges
+// it owns), sorted and unique, in its 2 * corners slots of candidates (the
+// rest kNone); count: #V + 1, each vertex's edges (count[V] = 0).
+template <class Ex>
+void own_edges(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, uint32_t* candidates, uint32_t* count) {
+    const uint32_t* off = t.corner_offsets.data();
+    uint32_t* corners = t.corners.data();
     ex.for_each(V + 1, [=] TC_HD(uint32_t v) {
         if (v == V) {
-            ecount[v] = 0;
+            count[v] = 0;
             return;
         }
         const uint32_t b = off[v], e = off[v + 1];
-        topo_detail::insertion_sort(corners + b, e - b);
+        insertion_sort(corners + b, e - b);
         uint32_t n = 0;
-        uint32_t* my = cnd + 2 * b;
+        uint32_t* my = candidates + 2 * b;
         for (uint32_t i = b; i < e; ++i) {
             const uint32_t c = corners[i], f = c / 3, k = c % 3;
             const uint32_t w1 = faces[f * 3 + (k + 1) % 3], w2 = faces[f * 3 + (k + 2) % 3];
             if (w1 > v) my[n++] = w1;
             if (w2 > v) my[n++] = w2;
         }
-        topo_detail::insertion_sort(my, n);
+        insertion_sort(my, n);
         uint32_t u = 0;
         for (uint32_t i = 0; i < n; ++i)
             if (i == 0 || my[i] != my[i - 1]) my[u++] = my[i];
         for (uint32_t i = u; i < n; ++i) my[i] = kNone;
-        ecount[v] = u;
+        count[v] = u;
     });
-    Array<uint32_t> eoff(mem, V + 1);
-    uint32_t* eo = eoff.data();
-    const uint32_t E = ex.exclusive_scan(ecount, eo, V + 1);
-    t.edge_count = E;
-    t.edges = Array<uint32_t>(mem, 2 * size_t(E));
-    t.edge_faces = Array<uint32_t>(mem, 2 * size_t(E));
-    uint32_t* edges = t.edges.data();
-    uint32_t* ef = t.edge_faces.data();
-    uint32_t* bad = cur;  // per-vertex count of bad edges, reuses ecount after the scan
+}
 
+// Per vertex, for each edge it owns (at edge_offsets[v]): the edge's ends and
+// its (at most two) faces; bad[v] counts its edges of more than two faces or
+// of two faces that wind the same way.
+template <class Ex>
+void edges_and_faces(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, const uint32_t* candidates,
+                     const uint32_t* edge_offsets, uint32_t* bad) {
+    const uint32_t* off = t.corner_offsets.data();
+    const uint32_t* corners = t.corners.data();
+    uint32_t* edges = t.edges.data();
+    uint32_t* edge_faces = t.edge_faces.data();
     ex.for_each(V, [=] TC_HD(uint32_t v) {
         const uint32_t b = off[v], e = off[v + 1];
-        const uint32_t* my = cnd + 2 * b;
-        const uint32_t n = eo[v + 1] - eo[v];
+        const uint32_t* my = candidates + 2 * b;
+        const uint32_t n = edge_offsets[v + 1] - edge_offsets[v];
         uint32_t nbad = 0;
         for (uint32_t j = 0; j < n; ++j) {
-            const uint32_t w = my[j], id = eo[v] + j;
+            const uint32_t w = my[j], id = edge_offsets[v] + j;
             edges[2 * id] = v;
             edges[2 * id + 1] = w;
             uint32_t found = 0, f0 = kNone, f1 = kNone;
@@ -113,12 +107,18 @@ Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, ui
                 ++found;
             }
             if (found > 2 || (found == 2 && dir0 == dir1)) ++nbad;
-            ef[2 * id] = f0;
-            ef[2 * id + 1] = f1;
+            edge_faces[2 * id] = f0;
+            edge_faces[2 * id + 1] = f1;
         }
         bad[v] = nbad;
     });
-    const uint32_t* edges_c = edges;
+}
+
+// Per corner: the id of the edge opposite it, by binary search among the
+// edges its lower end owns (sorted by the other end).
+template <class Ex>
+void face_edge_ids(Ex& ex, uint32_t C, const uint32_t* faces, Topology& t, const uint32_t* edge_offsets) {
+    const uint32_t* edges = t.edges.data();
     uint32_t* fe = t.face_edges.data();
     ex.for_each(C, [=] TC_HD(uint32_t c) {
         const uint32_t f = c / 3, k = c % 3;
@@ -128,18 +128,42 @@ Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, ui
             a = b;
             b = s;
         }
-        uint32_t lo = eo[a], hi = eo[a + 1];
-        while (lo < hi) {  // binary search among a's edges, sorted by the other end
+        uint32_t lo = edge_offsets[a], hi = edge_offsets[a + 1];
+        while (lo < hi) {
             const uint32_t mid = (lo + hi) / 2;
-            if (edges_c[2 * mid + 1] < b)
+            if (edges[2 * mid + 1] < b)
                 lo = mid + 1;
             else
                 hi = mid;
         }
         fe[c] = lo;
     });
+}
+}  // namespace topo_detail
+
+template <class Ex>
+Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count,
+                        bool count_bad_edges = true) {
+    Memory& mem = ex.memory();
+    Topology t;
+    t.vertex_count = vertex_count;
+    t.face_count = face_count;
+    const uint32_t V = vertex_count, C = face_count * 3;
+    t.corner_offsets = Array<uint32_t>(mem, V + 1);
+    t.corners = Array<uint32_t>(mem, C);
+    t.face_edges = Array<uint32_t>(mem, C);
+    Array<uint32_t> per_vertex(mem, V + 1);  // corner cursors, then edge counts, then bad-edge counts
+    Array<uint32_t> candidates(mem, 2 * size_t(C));
+    topo_detail::list_corners(ex, V, faces, C, t, per_vertex);
+    topo_detail::own_edges(ex, V, faces, t, candidates.data(), per_vertex.data());
+    Array<uint32_t> edge_offsets(mem, V + 1);
+    t.edge_count = ex.exclusive_scan(per_vertex.data(), edge_offsets.data(), V + 1);
+    t.edges = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
+    t.edge_faces = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
+    topo_detail::edges_and_faces(ex, V, faces, t, candidates.data(), edge_offsets.data(), per_vertex.data());
+    topo_detail::face_edge_ids(ex, C, faces, t, edge_offsets.data());
     // a host sync: remeshes, valid by construction, skip it
-    if (count_bad_edges) t.bad_edges = ex.reduce_sum(bad, V);
+    if (count_bad_edges) t.bad_edges = ex.reduce_sum(per_vertex.data(), V);
     return t;
 }
 
