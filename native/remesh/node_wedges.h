@@ -21,43 +21,45 @@ struct WedgeMap {
     Array<uint32_t> is_original; // #V' 1 for the first wedge of an old vertex
 };
 
-// tips (optional, 2 entries in the backend's memory): refined vertex ids,
-// turned in place into the final id of their first wedge (kNone stays).
-template <class Ex>
-WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, const Topology& rt,
-                     uint32_t* tips = nullptr) {
-    Memory& mem = ex.memory();
-    const uint32_t V = old_vertex_count, R = rm.vertex_count, C = 3 * rm.face_count, E = rt.edge_count;
-    const uint32_t* off = rt.corner_offsets.data();
-    const uint32_t* corners = rt.corners.data();
-    const uint32_t* fe = rt.face_edges.data();
-    const uint32_t* ef = rt.edge_faces.data();
-    const uint32_t* scut = rm.side_cut.data();
+namespace wedge_detail {
 
-    // An edge separates if either of its faces marks its side as a CutEdge.
-    Array<uint32_t> ecut(mem, E);
-    uint32_t* ec = ecut.data();
-    ex.for_each(E, [=] TC_HD(uint32_t e) {
+// Per edge of the refined mesh: 1 if either of its faces marks its side as
+// a CutEdge (RefinedMesh::side_cut), so that the edge separates.
+template <class Ex>
+void cut_edges(Ex& ex, const RefinedMesh& rm, const Topology& rt, uint32_t* edge_cut) {
+    const uint32_t* face_edges = rt.face_edges.data();
+    const uint32_t* edge_faces = rt.edge_faces.data();
+    const uint32_t* side_cut = rm.side_cut.data();
+    ex.for_each(rt.edge_count, [=] TC_HD(uint32_t e) {
         uint32_t cut = 0;
         for (uint32_t s = 0; s < 2; ++s) {
-            const uint32_t f = ef[2 * e + s];
+            const uint32_t f = edge_faces[2 * e + s];
             if (f == kNone) continue;
             for (uint32_t j = 0; j < 3; ++j)
-                if (fe[3 * f + j] == e && ((scut[f] >> j) & 1u)) cut = 1;
+                if (face_edges[3 * f + j] == e && ((side_cut[f] >> j) & 1u)) cut = 1;
         }
-        ec[e] = cut;
+        edge_cut[e] = cut;
     });
+}
 
-    Array<uint32_t> label(mem, C), extra(mem, R + 1);
-    uint32_t* lab = label.data();
-    uint32_t* ex_n = extra.data();
+// Per refined vertex: labels each of its corners with the lowest corner of
+// its wedge (#C labels), and counts the new vertices it needs (#R + 1: one a
+// wedge, less the one an old vertex keeps; the last entry 0).
+template <class Ex>
+void label_wedges(Ex& ex, uint32_t V, const RefinedMesh& rm, const Topology& rt, const uint32_t* edge_cut,
+                  uint32_t* label, uint32_t* new_vertices) {
+    const uint32_t R = rm.vertex_count;
+    const uint32_t* off = rt.corner_offsets.data();
+    const uint32_t* corners = rt.corners.data();
+    const uint32_t* face_edges = rt.face_edges.data();
+    const uint32_t* edge_faces = rt.edge_faces.data();
     ex.for_each(R + 1, [=] TC_HD(uint32_t r) {
         if (r == R) {
-            ex_n[r] = 0;
+            new_vertices[r] = 0;
             return;
         }
         const uint32_t b = off[r], e = off[r + 1];
-        for (uint32_t i = b; i < e; ++i) lab[corners[i]] = corners[i];
+        for (uint32_t i = b; i < e; ++i) label[corners[i]] = corners[i];
         // min-label propagation over this vertex's corners; a ring of n
         // corners settles in at most n sweeps
         for (bool changed = true; changed;) {
@@ -65,17 +67,17 @@ WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, c
             for (uint32_t i = b; i < e; ++i) {
                 const uint32_t c = corners[i], f = c / 3, k = c % 3;
                 for (uint32_t s = 1; s <= 2; ++s) {
-                    const uint32_t edge = fe[3 * f + (k + s) % 3];  // a side through this vertex
-                    if (ec[edge]) continue;
-                    const uint32_t g = ef[2 * edge] == f ? ef[2 * edge + 1] : ef[2 * edge];
+                    const uint32_t edge = face_edges[3 * f + (k + s) % 3];  // a side through this vertex
+                    if (edge_cut[edge]) continue;
+                    const uint32_t g = edge_faces[2 * edge] == f ? edge_faces[2 * edge + 1] : edge_faces[2 * edge];
                     if (g == kNone) continue;
                     for (uint32_t i2 = b; i2 < e; ++i2) {
                         const uint32_t c2 = corners[i2];
                         if (c2 / 3 != g) continue;
-                        const uint32_t m = lab[c] < lab[c2] ? lab[c] : lab[c2];
-                        if (lab[c] != m || lab[c2] != m) {
-                            lab[c] = m;
-                            lab[c2] = m;
+                        const uint32_t m = label[c] < label[c2] ? label[c] : label[c2];
+                        if (label[c] != m || label[c2] != m) {
+                            label[c] = m;
+                            label[c2] = m;
                             changed = true;
                         }
                     }
@@ -83,38 +85,36 @@ WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, c
             }
         }
         uint32_t w = 0;
-        for (uint32_t i = b; i < e; ++i) w += lab[corners[i]] == corners[i] ? 1u : 0u;
-        ex_n[r] = r < V ? (w > 0 ? w - 1 : 0) : w;
+        for (uint32_t i = b; i < e; ++i) w += label[corners[i]] == corners[i] ? 1u : 0u;
+        new_vertices[r] = r < V ? (w > 0 ? w - 1 : 0) : w;
     });
-    const uint32_t added = ex.exclusive_scan(ex_n, ex_n, R + 1);
-    if (tips)
-        ex.for_each(2, [=] TC_HD(uint32_t i) {
-            const uint32_t r = tips[i];
-            if (r != kNone) tips[i] = r < V ? r : V + ex_n[r];
-        });
+}
 
-    WedgeMap m;
-    m.vertex_count = V + added;
-    m.faces = Array<uint32_t>(mem, C);
-    m.source = Array<uint32_t>(mem, m.vertex_count);
-    m.is_original = Array<uint32_t>(mem, m.vertex_count);
+// Per refined vertex: the final id of each of its corners' wedge, and for
+// each wedge the refined vertex it copies and whether it is the old vertex.
+// first_new: the scanned counts of label_wedges.
+template <class Ex>
+void number_wedges(Ex& ex, uint32_t V, const RefinedMesh& rm, const Topology& rt, const uint32_t* label,
+                   const uint32_t* first_new, WedgeMap& m) {
+    const uint32_t* off = rt.corner_offsets.data();
+    const uint32_t* corners = rt.corners.data();
     uint32_t* out = m.faces.data();
     uint32_t* src = m.source.data();
     uint32_t* orig = m.is_original.data();
-    ex.for_each(R, [=] TC_HD(uint32_t r) {
+    ex.for_each(rm.vertex_count, [=] TC_HD(uint32_t r) {
         const uint32_t b = off[r], e = off[r + 1];
         for (uint32_t i = b; i < e; ++i) {
-            const uint32_t c = corners[i], head = lab[c];
+            const uint32_t c = corners[i], head = label[c];
             uint32_t rank = 0;  // wedges are ranked by their lowest corner
             for (uint32_t i2 = b; i2 < e; ++i2) {
                 const uint32_t c2 = corners[i2];
-                if (lab[c2] == c2 && c2 < head) ++rank;
+                if (label[c2] == c2 && c2 < head) ++rank;
             }
             uint32_t id;
             if (r < V && rank == 0)
                 id = r;
             else
-                id = V + ex_n[r] + rank - (r < V ? 1u : 0u);
+                id = V + first_new[r] + rank - (r < V ? 1u : 0u);
             out[c] = id;
             if (c == head) {
                 src[id] = r;
@@ -122,6 +122,33 @@ WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, c
             }
         }
     });
+}
+
+}  // namespace wedge_detail
+
+// tips (optional, 2 entries in the backend's memory): refined vertex ids,
+// turned in place into the final id of their first wedge (kNone stays).
+template <class Ex>
+WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, const Topology& rt,
+                     uint32_t* tips = nullptr) {
+    Memory& mem = ex.memory();
+    const uint32_t V = old_vertex_count, R = rm.vertex_count, C = 3 * rm.face_count;
+    Array<uint32_t> edge_cut(mem, rt.edge_count), label(mem, C), first_new(mem, R + 1);
+    wedge_detail::cut_edges(ex, rm, rt, edge_cut.data());
+    wedge_detail::label_wedges(ex, V, rm, rt, edge_cut.data(), label.data(), first_new.data());
+    uint32_t* first = first_new.data();
+    const uint32_t added = ex.exclusive_scan(first, first, R + 1);
+    if (tips)
+        ex.for_each(2, [=] TC_HD(uint32_t i) {
+            const uint32_t r = tips[i];
+            if (r != kNone) tips[i] = r < V ? r : V + first[r];
+        });
+    WedgeMap m;
+    m.vertex_count = V + added;
+    m.faces = Array<uint32_t>(mem, C);
+    m.source = Array<uint32_t>(mem, m.vertex_count);
+    m.is_original = Array<uint32_t>(mem, m.vertex_count);
+    wedge_detail::number_wedges(ex, V, rm, rt, label.data(), first, m);
     return m;
 }
 

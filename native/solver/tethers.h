@@ -52,6 +52,69 @@ Array<float> corner_lengths(Ex& ex, const ClothState& st) {
     return corner_len;
 }
 
+// What one sweep of relax reads and writes, by value (passed to kernels).
+struct RelaxView {
+    const uint32_t *faces, *coff, *corners, *pinned;
+    const float* corner_length;  // #F by 6: the rest length from each corner to the face's other two
+    uint32_t *anchor, *parent;   // the tethers (Tethers::anchor, parent, length)
+    float* length;
+    uint32_t *new_anchor, *new_parent, *improved;  // per list entry
+    float* new_length;
+    uint32_t* listed;  // #V: on the next sweep's list already
+    uint32_t* count;   // [0] this sweep's list length, [1] the next one's
+};
+
+// List entry k of this sweep: the least (length, anchor, parent) over its
+// neighbours' paths, one answer whatever the order; pinned vertices keep
+// their own.
+TC_HD TC_INLINE void relax_propose(const RelaxView& w, const uint32_t* list, uint32_t k) {
+    if (k >= w.count[0]) return;
+    const uint32_t v = list[k];
+    w.listed[v] = 0u;  // listed once; it may be listed again for the next sweep
+    uint32_t best_a = w.anchor[v], best_p = w.parent[v];
+    float best_l = w.length[v];
+    if (!w.pinned[v])
+        for (uint32_t i = w.coff[v]; i < w.coff[v + 1]; ++i) {
+            const uint32_t c = w.corners[i], f = c / 3, kk = c % 3;
+            for (uint32_t j = 1; j < 3; ++j) {
+                const uint32_t u = w.faces[3 * f + (kk + j) % 3], au = w.anchor[u];
+                if (au == kNone) continue;
+                const float l = w.length[u] + w.corner_length[6 * f + 2 * kk + (j - 1)];
+                if (best_a == kNone || l < best_l || (l == best_l && (au < best_a || (au == best_a && u < best_p)))) {
+                    best_a = au;
+                    best_l = l;
+                    best_p = u;
+                }
+            }
+        }
+    w.improved[k] = (best_a != w.anchor[v] || best_l != w.length[v] || best_p != w.parent[v]) ? 1u : 0u;
+    w.new_anchor[k] = best_a;
+    w.new_length[k] = best_l;
+    w.new_parent[k] = best_p;
+}
+
+// ... its improvement written, after every entry has proposed (Jacobi).
+TC_HD TC_INLINE void relax_apply(const RelaxView& w, const uint32_t* list, uint32_t k) {
+    if (k >= w.count[0] || !w.improved[k]) return;
+    const uint32_t v = list[k];
+    w.anchor[v] = w.new_anchor[k];
+    w.length[v] = w.new_length[k];
+    w.parent[v] = w.new_parent[k];
+}
+
+// ... and, if it improved, its unpinned neighbours put on the next list once.
+TC_HD TC_INLINE void relax_list_neighbours(const RelaxView& w, const uint32_t* list, uint32_t* next, uint32_t k) {
+    if (k >= w.count[0] || !w.improved[k]) return;
+    const uint32_t v = list[k];
+    for (uint32_t i = w.coff[v]; i < w.coff[v + 1]; ++i) {
+        const uint32_t c = w.corners[i], f = c / 3, kk = c % 3;
+        for (uint32_t j = 1; j < 3; ++j) {
+            const uint32_t u = w.faces[3 * f + (kk + j) % 3];
+            if (!w.pinned[u] && atomic_or(&w.listed[u], 1u) == 0u) next[atomic_add(&w.count[1], 1u)] = u;
+        }
+    }
+}
+
 // Sweeps from t (upper bounds, each realised by a path) until no vertex
 // improves. Each sweep looks only at a worklist: the neighbours of the
 // vertices the last sweep improved (the first looks at every vertex), so a
@@ -62,31 +125,23 @@ template <class Ex>
 void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count;
-    Array<uint32_t> list_a(mem, V), list_b(mem, V), mark(mem, V), counts(mem, 2), new_a(mem, V), new_p(mem, V),
-        improved(mem, V);
-    Array<float> new_l(mem, V);
-    mark.set_zero();
-    const uint32_t* faces = st.faces.data();
-    const uint32_t* coff = st.topo.corner_offsets.data();
-    const uint32_t* corners = st.topo.corners.data();
-    const uint32_t* pinned = st.pinned.data();
-    uint32_t* A = t.anchor.data();
-    float* L = t.length.data();
-    uint32_t* P = t.parent.data();
-    uint32_t* na = new_a.data();
-    float* nl = new_l.data();
-    uint32_t* np = new_p.data();
-    uint32_t* imp = improved.data();
-    uint32_t* mk = mark.data();
-    uint32_t* cnt = counts.data();  // [0] this sweep's list, [1] the next one's
+    Array<uint32_t> list_a(mem, V), list_b(mem, V), listed(mem, V), counts(mem, 2), new_anchor(mem, V),
+        new_parent(mem, V), improved(mem, V);
+    Array<float> new_length(mem, V);
+    listed.set_zero();
+    const RelaxView w{st.faces.data(),     st.topo.corner_offsets.data(), st.topo.corners.data(), st.pinned.data(),
+                      cl,                  t.anchor.data(),               t.parent.data(),        t.length.data(),
+                      new_anchor.data(),   new_parent.data(),             improved.data(),        new_length.data(),
+                      listed.data(),       counts.data()};
     uint32_t* lists[2] = {list_a.data(), list_b.data()};
     {
-        uint32_t* l0 = lists[0];
+        uint32_t* first = lists[0];
+        uint32_t* count = w.count;
         ex.for_each(V, [=] TC_HD(uint32_t v) {
-            l0[v] = v;
+            first[v] = v;
             if (v == 0) {
-                cnt[0] = V;
-                cnt[1] = 0;
+                count[0] = V;
+                count[1] = 0;
             }
         });
     }
@@ -97,59 +152,18 @@ void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
     for (uint32_t sweep = 0; sweep < V + 1; ++sweep) {
         const uint32_t* list = lists[sweep & 1u];
         uint32_t* next = lists[(sweep & 1u) ^ 1u];
-        ex.for_each(n, [=] TC_HD(uint32_t k) {
-            if (k >= cnt[0]) return;
-            const uint32_t v = list[k];
-            mk[v] = 0u;  // listed once; it may be listed again for the next sweep
-            uint32_t best_a = A[v], best_p = P[v];
-            float best_l = L[v];
-            if (!pinned[v])
-                for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
-                    const uint32_t c = corners[i], f = c / 3, kk = c % 3;
-                    for (uint32_t j = 1; j < 3; ++j) {
-                        const uint32_t u = faces[3 * f + (kk + j) % 3], au = A[u];
-                        if (au == kNone) continue;
-                        const float l = L[u] + cl[6 * f + 2 * kk + (j - 1)];
-                        // the least (length, anchor, parent): one answer whatever the order
-                        if (best_a == kNone || l < best_l ||
-                            (l == best_l && (au < best_a || (au == best_a && u < best_p)))) {
-                            best_a = au;
-                            best_l = l;
-                            best_p = u;
-                        }
-                    }
-                }
-            imp[k] = (best_a != A[v] || best_l != L[v] || best_p != P[v]) ? 1u : 0u;
-            na[k] = best_a;
-            nl[k] = best_l;
-            np[k] = best_p;
-        });
-        ex.for_each(n, [=] TC_HD(uint32_t k) {
-            if (k >= cnt[0] || !imp[k]) return;
-            const uint32_t v = list[k];
-            A[v] = na[k];
-            L[v] = nl[k];
-            P[v] = np[k];
-        });
-        ex.for_each(n, [=] TC_HD(uint32_t k) {
-            if (k >= cnt[0] || !imp[k]) return;
-            const uint32_t v = list[k];
-            for (uint32_t i = coff[v]; i < coff[v + 1]; ++i) {
-                const uint32_t c = corners[i], f = c / 3, kk = c % 3;
-                for (uint32_t j = 1; j < 3; ++j) {
-                    const uint32_t u = faces[3 * f + (kk + j) % 3];
-                    if (!pinned[u] && atomic_or(&mk[u], 1u) == 0u) next[atomic_add(&cnt[1], 1u)] = u;
-                }
-            }
-        });
+        ex.for_each(n, [=] TC_HD(uint32_t k) { relax_propose(w, list, k); });
+        ex.for_each(n, [=] TC_HD(uint32_t k) { relax_apply(w, list, k); });
+        ex.for_each(n, [=] TC_HD(uint32_t k) { relax_list_neighbours(w, list, next, k); });
+        uint32_t* count = w.count;
         ex.for_each(1, [=] TC_HD(uint32_t) {
-            cnt[0] = cnt[1];
-            cnt[1] = 0u;
+            count[0] = count[1];
+            count[1] = 0u;
         });
         if (!Ex::is_device) {
-            n = ex.read(cnt);
+            n = ex.read(count);
             if (n == 0) break;
-        } else if ((sweep % 16u) == 15u && ex.read(cnt) == 0) {
+        } else if ((sweep % 16u) == 15u && ex.read(count) == 0) {
             break;
         }
     }

@@ -148,35 +148,41 @@ struct TearFace {
     uint32_t vertex[3], on_boundary[3];
 };
 
-// Where a new crack starts: the face stretched most past the threshold among
-// held faces of vertices below fresh_limit (faces a cut or tear made are left
-// to their cracks' tips). The knife runs from a boundary vertex of the face (the
-// crack then opens at once) inwards for `step`, or else is a slit of
-// `step` through the face's centre; false if no face passes.
+namespace tear_detail {
+
+// #V flags: the vertices of faces that touch a vertex a cut or tear made (at
+// or above fresh_limit). A new crack keeps a ring of faces away from the old
+// ones, so no crumb is left between them.
 template <class Ex>
-bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh_limit, Held held, float step,
-                   Knife& out) {
+void near_fresh_vertices(Ex& ex, const ClothState& st, uint32_t fresh_limit, Array<uint32_t>& near) {
+    const uint32_t* faces = st.faces.data();
+    uint32_t* nr = near.data();
+    near.set_zero();
+    ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
+        if (faces[3 * f] < fresh_limit && faces[3 * f + 1] < fresh_limit && faces[3 * f + 2] < fresh_limit) return;
+        for (uint32_t j = 0; j < 3; ++j) nr[faces[3 * f + j]] = 1u;  // the same value from every writer
+    });
+}
+
+// The lowest-numbered face of the largest stretch past the threshold among
+// held faces away from fresh ones (deterministic), left in *best (the
+// backend's memory); false if none passes. Reads back the largest stretch:
+// one host sync.
+template <class Ex>
+bool most_stretched_face(Ex& ex, const ClothState& st, float threshold, const uint32_t* near, Held held,
+                         uint32_t* best) {
     Memory& mem = ex.memory();
-    const uint32_t V = st.vertex_count, F = st.face_count, E = st.topo.edge_count;
-    Array<uint32_t> key(mem, F), best(mem, 1), boundary(mem, V), near(mem, V);
+    const uint32_t F = st.face_count;
+    Array<uint32_t> key(mem, F);
     uint32_t* k = key.data();
     const vec3* x = st.x.data();
     const vec3* X = st.rest.data();
     const uint32_t* faces = st.faces.data();
     const float* dinv = st.con.face_dinv.data();
-    // vertices of faces that touch a vertex a cut or tear made: a new crack
-    // keeps a ring of faces away from the old ones, so no crumb is left
-    // between them
-    uint32_t* nr = near.data();
-    near.set_zero();
-    ex.for_each(F, [=] TC_HD(uint32_t f) {
-        if (faces[3 * f] < fresh_limit && faces[3 * f + 1] < fresh_limit && faces[3 * f + 2] < fresh_limit) return;
-        for (uint32_t j = 0; j < 3; ++j) nr[faces[3 * f + j]] = 1u;  // the same value from every writer
-    });
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         vec3 line;
         const float s1 = face_tear_line(f, faces, x, X, dinv, line);
-        const bool fresh = !nr[faces[3 * f]] && !nr[faces[3 * f + 1]] && !nr[faces[3 * f + 2]];
+        const bool fresh = !near[faces[3 * f]] && !near[faces[3 * f + 1]] && !near[faces[3 * f + 2]];
         // a stretch >= 0 orders like its float bits
         uint32_t bits;
         memcpy(&bits, &s1, sizeof bits);
@@ -184,26 +190,37 @@ bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh
     });
     const uint32_t top = ex.reduce_max(k, F);
     if (top == 0) return false;
-    // the lowest-numbered face of the largest stretch: deterministic
-    uint32_t* b = best.data();
-    ex.for_each(1, [=] TC_HD(uint32_t) { *b = kNone; });
+    ex.for_each(1, [=] TC_HD(uint32_t) { *best = kNone; });
     ex.for_each(F, [=] TC_HD(uint32_t f) {
-        if (k[f] == top) atomic_min(b, f);
+        if (k[f] == top) atomic_min(best, f);
     });
+    return true;
+}
+
+// Face *face's (in the backend's memory) tear line, centre and corners, and
+// which corners lie on the boundary, in one read.
+template <class Ex>
+TearFace read_tear_face(Ex& ex, const ClothState& st, const uint32_t* face) {
+    Memory& mem = ex.memory();
+    const uint32_t V = st.vertex_count;
+    Array<uint32_t> boundary(mem, V);
     uint32_t* bd = boundary.data();
     const uint32_t* edges = st.topo.edges.data();
-    const uint32_t* ef = st.topo.edge_faces.data();
+    const uint32_t* edge_faces = st.topo.edge_faces.data();
     boundary.set_zero();
-    ex.for_each(E, [=] TC_HD(uint32_t e) {
-        if (ef[2 * e + 1] != kNone) return;
+    ex.for_each(st.topo.edge_count, [=] TC_HD(uint32_t e) {
+        if (edge_faces[2 * e + 1] != kNone) return;
         bd[edges[2 * e]] = 1u;
         bd[edges[2 * e + 1]] = 1u;
     });
-    // the face's line, centre and boundary corners in one read
     Array<TearFace> found(mem, 1);
     TearFace* fo = found.data();
+    const vec3* x = st.x.data();
+    const vec3* X = st.rest.data();
+    const uint32_t* faces = st.faces.data();
+    const float* dinv = st.con.face_dinv.data();
     ex.for_each(1, [=] TC_HD(uint32_t) {
-        const uint32_t f = *b;
+        const uint32_t f = *face;
         face_tear_line(f, faces, x, X, dinv, fo->line);
         fo->centre = vec3{0.0f, 0.0f, 0.0f};
         for (uint32_t i = 0; i < 3; ++i) {
@@ -214,11 +231,15 @@ bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh
             fo->centre = fo->centre + X[v] * (1.0f / 3.0f);
         }
     });
-    const TearFace h = found.to_vector()[0];
-    if (!(dot(h.line, h.line) > 0.0f)) return false;
+    return found.to_vector()[0];
+}
+
+// The knife of a new crack in face h: from the boundary corner nearest the
+// line through the centre, inwards for step (the crack opens at once), or
+// else a slit of step through the centre.
+inline Knife new_crack_knife(const TearFace& h, float step) {
     const vec3 n = cross(h.corner[1] - h.corner[0], h.corner[2] - h.corner[0]);
     const vec3 blade = n * (step / fmaxf(length(n), 1e-30f));
-    // from the boundary corner nearest the line through the centre
     int from = -1;
     float nearest = 1e30f;
     for (int i = 0; i < 3; ++i) {
@@ -230,16 +251,34 @@ bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh
             from = i;
         }
     }
-    if (from >= 0) {
-        const vec3 p = h.corner[from];
-        const vec3 dir = dot(h.centre - p, h.line) < 0.0f ? h.line * -1.0f : h.line;  // inwards
-        const vec3 pts[2] = {p, p + dir * step};
-        out = knife_from_blade(pts, 2, blade);
-        out.start_vertex = h.vertex[from];
-    } else {
+    if (from < 0) {
         const vec3 pts[2] = {h.centre - h.line * (0.5f * step), h.centre + h.line * (0.5f * step)};
-        out = knife_from_blade(pts, 2, blade);
+        return knife_from_blade(pts, 2, blade);
     }
+    const vec3 p = h.corner[from];
+    const vec3 dir = dot(h.centre - p, h.line) < 0.0f ? h.line * -1.0f : h.line;  // inwards
+    const vec3 pts[2] = {p, p + dir * step};
+    Knife k = knife_from_blade(pts, 2, blade);
+    k.start_vertex = h.vertex[from];
+    return k;
+}
+
+}  // namespace tear_detail
+
+// Where a new crack starts: the face stretched most past the threshold among
+// held faces of vertices below fresh_limit (faces a cut or tear made are left
+// to their cracks' tips). The knife runs from a boundary vertex of the face (the
+// crack then opens at once) inwards for `step`, or else is a slit of
+// `step` through the face's centre; false if no face passes.
+template <class Ex>
+bool find_new_tear(Ex& ex, const ClothState& st, float threshold, uint32_t fresh_limit, Held held, float step,
+                   Knife& out) {
+    Array<uint32_t> near(ex.memory(), st.vertex_count), face(ex.memory(), 1);
+    tear_detail::near_fresh_vertices(ex, st, fresh_limit, near);
+    if (!tear_detail::most_stretched_face(ex, st, threshold, near.data(), held, face.data())) return false;
+    const TearFace h = tear_detail::read_tear_face(ex, st, face.data());
+    if (!(dot(h.line, h.line) > 0.0f)) return false;
+    out = tear_detail::new_crack_knife(h, step);
     return true;
 }
 
