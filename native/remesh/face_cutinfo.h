@@ -51,137 +51,162 @@ TC_HD TC_INLINE uint32_t popcount3(uint32_t m) { return (m & 1u) + ((m >> 1) & 1
 // The index (0, 1, 2) of the one bit set in a 3-bit mask.
 TC_HD TC_INLINE uint32_t bit_index3(uint32_t one_hot) { return one_hot == 1u ? 0u : (one_hot == 2u ? 1u : 2u); }
 
+// A face's ports: the sides with an edge CutPoint (cps) and the corners the
+// knife passes through (nodes), as 3-bit masks; forced, the knife's own end
+// vertices among the corners; pb, the sum of the ports' positions
+// (barycentric); P, the corners' positions.
+struct FacePorts {
+    uint32_t cps = 0, nodes = 0, forced = 0, count = 0;
+    float pb[3] = {0.0f, 0.0f, 0.0f};
+    vec3 P[3];
+};
+
+TC_HD TC_INLINE FacePorts face_ports(const uint32_t n[3], const uint32_t* face_edge, const uint32_t* edges,
+                                     const uint32_t* status, const float* param, const vec3* pos,
+                                     const SegmentsView& segs) {
+    FacePorts fp;
+    for (uint32_t k = 0; k < 3; ++k) {
+        const uint32_t e = face_edge[k];
+        const uint32_t st = status[e];
+        if (st == kEdgeCutPoint) {
+            fp.cps |= 1u << k;
+            // local position: t from the edge's lower node
+            const uint32_t lo = edges[2 * e];
+            const uint32_t ka = (k + 1) % 3, kb = (k + 2) % 3;
+            const float t = param[e];
+            const float wa = (n[ka] == lo) ? 1.0f - t : t;
+            fp.pb[ka] += wa;
+            fp.pb[kb] += 1.0f - wa;
+        } else if (st == kEdgeSnapLo || st == kEdgeSnapHi) {
+            const uint32_t node = edges[2 * e + (st == kEdgeSnapLo ? 0 : 1)];
+            for (uint32_t m = 0; m < 3; ++m)
+                if (n[m] == node) fp.nodes |= 1u << m;
+        }
+    }
+    for (uint32_t m = 0; m < 3; ++m) fp.P[m] = pos[n[m]];
+    for (uint32_t m = 0; m < 3; ++m) {
+        if (n[m] == segs.start_vertex || n[m] == segs.end_vertex) fp.forced |= 1u << m;
+        if ((n[m] == segs.start_vertex && knife_enters_corner(fp.P, m, segs.start_normal, segs.start_way)) ||
+            (n[m] == segs.end_vertex && knife_enters_corner(fp.P, m, segs.end_normal, segs.end_way)))
+            fp.nodes |= 1u << m;
+        if ((fp.nodes >> m) & 1u) fp.pb[m] += 1.0f;
+    }
+    fp.count = popcount3(fp.cps) + popcount3(fp.nodes);
+    return fp;
+}
+
+// The knife's inner segments inside the face: how many cross it, the sum of
+// their crossings (barycentric), and whether the knife's start or end lies
+// in it (kFaceTipStart, kFaceTipEnd).
+struct KnifeInFace {
+    float ib[3] = {0.0f, 0.0f, 0.0f};
+    uint32_t inner = 0, tips = 0;
+};
+
+TC_HD TC_INLINE KnifeInFace knife_in_face(const vec3 P[3], const SegmentsView& segs) {
+    KnifeInFace k;
+    for (uint32_t i = 0; i < segs.count; ++i) {
+        float t, u, v;
+        if (segment_triangle(segs.p[i], segs.q[i], P[0], P[1], P[2], t, u, v)) {
+            k.ib[0] += 1.0f - u - v;
+            k.ib[1] += u;
+            k.ib[2] += v;
+            ++k.inner;
+            if (i == segs.start_line) k.tips |= kFaceTipStart;
+            if (i == segs.end_line) k.tips |= kFaceTipEnd;
+        }
+    }
+    return k;
+}
+
+// A crack tip in a face it entered once: the CutPoint goes back along the
+// knife from the tip until `margin` inside the face, so the crack stays on
+// the knife (pushed inwards, it would kink off it and leave thin faces about
+// the tip); k.ib is moved there. Where no point of the knife in the face is
+// that far inside, the crack ends at the port instead if that is an edge
+// CutPoint; a node port (the crack tip the knife goes on from, or a snapped
+// node) keeps the CutPoint pushed inwards, or the stroke would cut nothing.
+// True if the crack ends at the port (then the face's code is the port's
+// with the AtPort bits).
+TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const SegmentsView& segs, float margin) {
+    float lo = 0.0f, hi = 1.0f;
+    for (int i = 0; i < 3; ++i) {
+        const float d = k.ib[i] - fp.pb[i], need = margin - fp.pb[i];
+        if (d > 0.0f) lo = fmaxf(lo, need / d);
+        else if (d < 0.0f) hi = fminf(hi, need / d);
+        else if (need > 0.0f) hi = -1.0f;
+    }
+    // (at the end of a knife that goes on from a crack tip at its other end,
+    // or runs several edges long: a fresh crack of one edge would not open)
+    const bool other_end_at_tip =
+        segs.long_stroke || ((k.tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone);
+    // The port may be the tip: an edge CutPoint, or a node the knife passed
+    // through (snapped) if the knife comes from no tip (a stroke going on from
+    // a tip at a node would start off the knife there; and the vertex a knife
+    // goes on from must stay a port, or the stroke would cut nothing). It is
+    // where no point is far enough inside, or, for such a node, where the one
+    // that is lies that near it.
+    const bool fresh = segs.start_vertex == kNone && segs.end_vertex == kNone;
+    const bool port_may_end = other_end_at_tip && (fp.cps != 0u || (fresh && (fp.nodes & ~fp.forced) != 0u));
+    float gap2 = 0.0f;
+    for (int i = 0; i < 3; ++i) gap2 += (k.ib[i] - fp.pb[i]) * (k.ib[i] - fp.pb[i]) * hi * hi;
+    if (port_may_end && (!(lo <= hi) || (fresh && fp.cps == 0u && gap2 < kTipNearPort * kTipNearPort))) return true;
+    if (lo <= hi)
+        for (int i = 0; i < 3; ++i) k.ib[i] = fp.pb[i] + (k.ib[i] - fp.pb[i]) * hi;
+    return false;
+}
+
+// The face CutPoint's barycentric weights: the mean crossing of the knife
+// (or, with none, between the ports and the centre), kept at least `margin`
+// inside the face.
+TC_HD TC_INLINE void face_cutpoint(const FacePorts& fp, const KnifeInFace& k, float margin, float fb[3]) {
+    if (k.inner > 0) {
+        for (int i = 0; i < 3; ++i) fb[i] = k.ib[i] / float(k.inner);
+    } else {
+        for (int i = 0; i < 3; ++i) fb[i] = 0.5f * fp.pb[i] / float(fp.count) + 0.5f / 3.0f;
+    }
+    float c[3], s = 0.0f;
+    for (int i = 0; i < 3; ++i) {
+        c[i] = fmaxf(fb[i] - margin, 0.0f);
+        s += c[i];
+    }
+    for (int i = 0; i < 3; ++i) fb[i] = s > 0.0f ? margin + (1.0f - 3.0f * margin) * c[i] / s : 1.0f / 3.0f;
+}
+
+// The CutEdge of a face with two ports and no face CutPoint (cut_codes.h).
+TC_HD TC_INLINE uint32_t two_port_code(uint32_t cps, uint32_t nodes) {
+    if (popcount3(cps) == 2) return (1u + bit_index3((~cps) & 7u)) << 7;  // between the two CutPoints
+    if (popcount3(cps) == 1) {
+        const uint32_t k = bit_index3(cps), m = bit_index3(nodes);
+        if (m == k) return (4u + k) << 7;  // edge-node CutEdge
+        return (m == (k + 1) % 3 ? 1u : 2u) << (10 + 2 * k);  // along Ek from Nm to its CutPoint
+    }
+    return 3u << (10 + 2 * bit_index3((~nodes) & 7u));  // two nodes: the edge between them
+}
+
 template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
                   const uint32_t* status, const float* param, const vec3* pos, SegmentsView segs, float margin,
                   uint32_t* codes, float* bary) {
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
-        uint32_t cps = 0, nodes = 0;
-        float pb[3] = {0.0f, 0.0f, 0.0f};  // sum of port positions, barycentric
-        for (uint32_t k = 0; k < 3; ++k) {
-            const uint32_t e = face_edges[3 * f + k];
-            const uint32_t st = status[e];
-            if (st == kEdgeCutPoint) {
-                cps |= 1u << k;
-                // local position: t from the edge's lower node
-                const uint32_t lo = edges[2 * e];
-                const uint32_t ka = (k + 1) % 3, kb = (k + 2) % 3;
-                const float t = param[e];
-                const float wa = (n[ka] == lo) ? 1.0f - t : t;
-                pb[ka] += wa;
-                pb[kb] += 1.0f - wa;
-            } else if (st == kEdgeSnapLo || st == kEdgeSnapHi) {
-                const uint32_t node = edges[2 * e + (st == kEdgeSnapLo ? 0 : 1)];
-                for (uint32_t m = 0; m < 3; ++m)
-                    if (n[m] == node) nodes |= 1u << m;
-            }
-        }
-        const vec3 P[3] = {pos[n[0]], pos[n[1]], pos[n[2]]};
-        uint32_t forced = 0;  // the knife's own end vertices among the nodes
-        for (uint32_t m = 0; m < 3; ++m) {
-            if (n[m] == segs.start_vertex || n[m] == segs.end_vertex) forced |= 1u << m;
-            if ((n[m] == segs.start_vertex && knife_enters_corner(P, m, segs.start_normal, segs.start_way)) ||
-                (n[m] == segs.end_vertex && knife_enters_corner(P, m, segs.end_normal, segs.end_way)))
-                nodes |= 1u << m;
-            if ((nodes >> m) & 1u) pb[m] += 1.0f;
-        }
-        const uint32_t ports = popcount3(cps) + popcount3(nodes);
-
-        // tips, turns and depth limits of the knife inside the face
-        const vec3 A = P[0], B = P[1], C = P[2];
-        float ib[3] = {0.0f, 0.0f, 0.0f};
-        uint32_t inner = 0, tips = 0;
-        for (uint32_t i = 0; i < segs.count; ++i) {
-            float t, u, v;
-            if (segment_triangle(segs.p[i], segs.q[i], A, B, C, t, u, v)) {
-                ib[0] += 1.0f - u - v;
-                ib[1] += u;
-                ib[2] += v;
-                ++inner;
-                if (i == segs.start_line) tips |= kFaceTipStart;
-                if (i == segs.end_line) tips |= kFaceTipEnd;
-            }
-        }
-
-        uint32_t code = cps;
+        const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
+        KnifeInFace k = knife_in_face(fp.P, segs);
+        uint32_t code = fp.cps;
         float fb[3] = {0.0f, 0.0f, 0.0f};
-        // A crack tip in a face it entered once: the CutPoint goes back along
-        // the knife from the tip until `margin` inside the face, so the crack
-        // stays on the knife (pushed inwards, it would kink off it and leave
-        // thin faces about the tip). Where no point of the knife in the face
-        // is that far inside, the crack ends at the port instead if that is
-        // an edge CutPoint (see below); a node port (the crack tip the knife goes on
-        // from, or a snapped node) keeps the CutPoint pushed inwards, or the
-        // stroke would cut nothing.
-        if (ports == 1 && inner == 1 && tips) {
-            float lo = 0.0f, hi = 1.0f;
-            for (int i = 0; i < 3; ++i) {
-                const float d = ib[i] - pb[i], need = margin - pb[i];
-                if (d > 0.0f) lo = fmaxf(lo, need / d);
-                else if (d < 0.0f) hi = fminf(hi, need / d);
-                else if (need > 0.0f) hi = -1.0f;
-            }
-            // (at the end of a knife that goes on from a crack tip at its
-            // other end, or runs several edges long: a fresh crack of one
-            // edge would not open)
-            const bool other_end_at_tip = segs.long_stroke ||
-                ((tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone);
-            // The port may be the tip: an edge CutPoint, or a node the knife
-            // passed through (snapped) if the knife comes from no tip (a
-            // stroke going on from a tip at a node would start off the knife
-            // there; and the vertex a knife goes on from must stay a port, or
-            // the stroke would cut nothing). It is where no point is far
-            // enough inside, or, for such a node, where the one that is lies
-            // that near it.
-            const bool fresh = segs.start_vertex == kNone && segs.end_vertex == kNone;
-            const bool port_may_end = other_end_at_tip && (cps != 0u || (fresh && (nodes & ~forced) != 0u));
-            float gap2 = 0.0f;
-            for (int i = 0; i < 3; ++i) gap2 += (ib[i] - pb[i]) * (ib[i] - pb[i]) * hi * hi;
-            if (port_may_end && (!(lo <= hi) || (fresh && cps == 0u && gap2 < kTipNearPort * kTipNearPort))) {
-                codes[f] = cps | (nodes << 4) | (tips << 2);  // the AtPort bits
-                bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
-                return;
-            }
-            if (lo <= hi)
-                for (int i = 0; i < 3; ++i) ib[i] = pb[i] + (ib[i] - pb[i]) * hi;
+        if (fp.count == 1 && k.inner == 1 && k.tips && tip_ends_at_port(fp, k, segs, margin)) {
+            codes[f] = fp.cps | (fp.nodes << 4) | (k.tips << 2);  // the AtPort bits
+            bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
+            return;
         }
-        if (ports >= 1 && (inner > 0 || ports >= 3)) {
-            code |= 8u | (nodes << 4);
-            if (inner > 0) {
-                for (int i = 0; i < 3; ++i) fb[i] = ib[i] / float(inner);
-            } else {
-                for (int i = 0; i < 3; ++i) fb[i] = 0.5f * pb[i] / float(ports) + 0.5f / 3.0f;
-            }
-            // keep the CutPoint at least `margin` (barycentric) inside the face
-            float c[3], s = 0.0f;
-            for (int i = 0; i < 3; ++i) {
-                c[i] = fmaxf(fb[i] - margin, 0.0f);
-                s += c[i];
-            }
-            for (int i = 0; i < 3; ++i) fb[i] = s > 0.0f ? margin + (1.0f - 3.0f * margin) * c[i] / s : 1.0f / 3.0f;
+        if (fp.count >= 1 && (k.inner > 0 || fp.count >= 3)) {
+            code |= 8u | (fp.nodes << 4);
+            face_cutpoint(fp, k, margin, fb);
             // a tip only where the knife ends in a face it entered once: where
             // it also left the face (ending on its border), the crack is through
-            if (ports == 1) code |= tips;
-        } else if (ports == 2) {
-            if (popcount3(cps) == 2) {
-                const uint32_t k = (~cps) & 7u;  // the edge without CutPoint
-                const uint32_t kk = bit_index3(k);
-                code |= (1u + kk) << 7;
-            } else if (popcount3(cps) == 1) {
-                const uint32_t k = bit_index3(cps);
-                const uint32_t m = bit_index3(nodes);
-                if (m == k) {
-                    code |= (4u + k) << 7;  // edge-node CutEdge
-                } else {
-                    // the knife runs along Ek from Nm to its CutPoint
-                    code |= (m == (k + 1) % 3 ? 1u : 2u) << (10 + 2 * k);
-                }
-            } else {
-                const uint32_t k = (~nodes) & 7u;  // two nodes: the edge between them
-                const uint32_t kk = bit_index3(k);
-                code |= 3u << (10 + 2 * kk);
-            }
+            if (fp.count == 1) code |= k.tips;
+        } else if (fp.count == 2) {
+            code |= two_port_code(fp.cps, fp.nodes);
         }
         codes[f] = code;
         bary[3 * f] = fb[0];

@@ -39,42 +39,32 @@ TC_HD TC_INLINE float slide_keeps(float old_sin2) {
 // once that neighbour is on the knife.
 constexpr int kSnapRounds = 3;
 
+// What a round of snap_nodes reads and writes, by value (passed to kernels).
+struct SnapView {
+    const uint32_t *off, *corners, *faces, *face_edges, *edge_faces, *edges, *pinned;
+    const uint32_t* status;  // #E from edge_crossings
+    const float* param;      // #E
+    uint32_t start_vertex, end_vertex;
+    const uint32_t* may_slide;  // #V: not on a boundary, or on a straight one, and in no face the knife turns in
+    const uint32_t* border;     // #V: on a boundary
+    float* want;                // #V: the fraction a node would slide (2: none) ...
+    uint32_t* along;            // ... towards this vertex
+    uint32_t* wins;             // #V: 1 if it slides this round (2: it would, but a face says no)
+    uint32_t* moved;            // #V: 1 once it slid
+    const vec3 *rest, *x;       // the snapped attributes so far
+};
+
+// Per vertex: whether it lies on a boundary (border) and whether it may
+// slide (not on one, or on a straight stretch of it: may_slide).
 template <class Ex>
-void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const float* param, SegmentsView segs,
-                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, bool slide = true) {
-    const uint32_t start_vertex = segs.start_vertex, end_vertex = segs.end_vertex;
-    Memory& mem = ex.memory();
-    const uint32_t V = st.vertex_count;
-    Array<float> want(mem, V);        // the fraction a node would slide (2: none)
-    Array<uint32_t> along(mem, V);    // ... towards this vertex
-    moves = Array<uint32_t>(mem, V);  // 1 once it slid
-    Array<uint32_t> wins(mem, V);     // 1 if it slides this round
-    Array<uint32_t> border(mem, V);   // 1 on a boundary
-    float* wd = want.data();
-    uint32_t* wa = along.data();
-    uint32_t* mv = moves.data();
-    uint32_t* wn = wins.data();
-    uint32_t* bd = border.data();
+void snap_borders(Ex& ex, const ClothState& st, uint32_t* border, uint32_t* may_slide) {
     const uint32_t* off = st.topo.corner_offsets.data();
     const uint32_t* corners = st.topo.corners.data();
-    const uint32_t* faces = st.faces.data();
     const uint32_t* fe = st.topo.face_edges.data();
     const uint32_t* ef = st.topo.edge_faces.data();
     const uint32_t* edges = st.topo.edges.data();
-    const uint32_t* pinned = st.pinned.data();
     const vec3* X0 = st.rest.data();
-    moves.set_zero();
-
-    // the snapped attributes, updated round by round
-    out.allocate(mem, V);
-    out.copy_prefix_from(st, V);
-    const VertexPointers op = out.pointers();
-    vec3 *ox = out.x.data(), *orr = out.rest.data();
-
-    // which nodes lie on a boundary, and may slide along it (straight there)
-    Array<uint32_t> straight(mem, V);
-    uint32_t* sb = straight.data();
-    ex.for_each(V, [=] TC_HD(uint32_t v) {
+    ex.for_each(st.vertex_count, [=] TC_HD(uint32_t v) {
         uint32_t nb = 0;
         vec3 bdir[2] = {vec3{0, 0, 0}, vec3{0, 0, 0}};
         for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
@@ -87,95 +77,141 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
                 ++nb;
             }
         }
-        bd[v] = nb ? 1u : 0u;
+        border[v] = nb ? 1u : 0u;
         const vec3 c = cross(bdir[0], bdir[1]);
-        sb[v] = nb == 0 || (nb == 2 && dot(bdir[0], bdir[1]) < 0.0f &&
-                            dot(c, c) <= 1e-8f * dot(bdir[0], bdir[0]) * dot(bdir[1], bdir[1]));
+        may_slide[v] = nb == 0 || (nb == 2 && dot(bdir[0], bdir[1]) < 0.0f &&
+                                   dot(c, c) <= 1e-8f * dot(bdir[0], bdir[0]) * dot(bdir[1], bdir[1]));
     });
+}
 
-    // nodes of a face the knife turns or ends in stay: two of them slid onto
-    // the knife on either side of the turn would vote their edge beside it
-    const uint32_t F = st.face_count;
-    ex.for_each(F, [=] TC_HD(uint32_t f) {
+// Nodes of a face the knife turns or ends in stay: two of them slid onto the
+// knife on either side of the turn would vote their edge beside it.
+template <class Ex>
+void hold_nodes_where_the_knife_turns(Ex& ex, const ClothState& st, const SegmentsView& segs, const vec3* pos,
+                                      uint32_t* may_slide) {
+    const uint32_t* faces = st.faces.data();
+    ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
         const vec3 A = pos[faces[3 * f]], B = pos[faces[3 * f + 1]], C = pos[faces[3 * f + 2]];
         for (uint32_t i = 0; i < segs.count; ++i) {
             float t, u, w;
             if (!segment_triangle(segs.p[i], segs.q[i], A, B, C, t, u, w)) continue;
-            for (uint32_t j = 0; j < 3; ++j) sb[faces[3 * f + j]] = 0;  // the same value from every writer
+            for (uint32_t j = 0; j < 3; ++j) may_slide[faces[3 * f + j]] = 0;  // the same value from every writer
             return;
         }
     });
+}
 
+// Step 1 of a round: what node v would do, slide along its nearest
+// crossing's edge (not towards a node already on the knife).
+TC_HD TC_INLINE void want_slide(const SnapView& q, uint32_t v) {
+    float best = 2.0f;
+    uint32_t to = kNone;
+    if (!q.moved[v] && !q.pinned[v] && v != q.start_vertex && v != q.end_vertex && q.may_slide[v]) {
+        for (uint32_t i = q.off[v]; i < q.off[v + 1]; ++i) {
+            const uint32_t f = q.corners[i] / 3, k = q.corners[i] % 3;
+            for (uint32_t s = 1; s <= 2; ++s) {
+                const uint32_t e = q.face_edges[3 * f + (k + s) % 3];
+                const bool lo = q.edges[2 * e] == v;
+                if (q.status[e] != (lo ? kEdgeSnapLo : kEdgeSnapHi)) continue;
+                if (q.border[v] && q.edge_faces[2 * e + 1] != kNone) continue;  // a border node stays on its border
+                const uint32_t o = lo ? q.edges[2 * e + 1] : q.edges[2 * e];
+                if (q.moved[o]) continue;
+                const float d = lo ? q.param[e] : 1.0f - q.param[e];
+                if (d < best || (d == best && o < to)) {
+                    best = d;
+                    to = o;
+                }
+            }
+        }
+    }
+    q.want[v] = best;
+    q.along[v] = to;
+}
+
+// Step 2: an independent set, where no neighbour nearer its crossing also
+// wants to slide.
+TC_HD TC_INLINE void choose_slide_winner(const SnapView& q, uint32_t v) {
+    q.wins[v] = 0;
+    if (q.along[v] == kNone) return;
+    const float d = q.want[v];
+    for (uint32_t i = q.off[v]; i < q.off[v + 1]; ++i) {
+        const uint32_t f = q.corners[i] / 3;
+        for (uint32_t j = 0; j < 3; ++j) {
+            const uint32_t u = q.faces[3 * f + j];
+            if (u == v || q.along[u] == kNone) continue;
+            if (q.want[u] < d || (q.want[u] == d && u < v)) return;
+        }
+    }
+    q.wins[v] = 1;
+}
+
+// Step 2b: a winner stays (wins 2) if a face around it would flip, lose four
+// fifths of its area or too much of its smallest angle (slide_keeps).
+TC_HD TC_INLINE void veto_bad_slide(const SnapView& q, uint32_t v) {
+    if (!q.wins[v]) return;
+    const uint32_t to = q.along[v];
+    const float d = q.want[v];
+    const vec3* R = q.rest;
+    const vec3* x = q.x;
+    const vec3 Xn = lerp(R[v], R[to], d), xn = lerp(x[v], x[to], d);
+    for (uint32_t i = q.off[v]; i < q.off[v + 1]; ++i) {
+        const uint32_t f = q.corners[i] / 3, k = q.corners[i] % 3;
+        const uint32_t a = q.faces[3 * f + (k + 1) % 3], b = q.faces[3 * f + (k + 2) % 3];
+        if (a == to || b == to) continue;  // shrinks along its side: stays a triangle
+        const vec3 n0 = cross(R[a] - R[v], R[b] - R[v]), n1 = cross(R[a] - Xn, R[b] - Xn);
+        const vec3 m0 = cross(x[a] - x[v], x[b] - x[v]), m1 = cross(x[a] - xn, x[b] - xn);
+        if (!(dot(n0, n1) >= 0.2f * dot(n0, n0)) || !(dot(m0, m1) > 0.0f) ||
+            !(smallest_angle_sin2(Xn, R[a], R[b]) >= slide_keeps(smallest_angle_sin2(R[v], R[a], R[b])))) {
+            q.wins[v] = 2;  // stays; only its own entry is written, and only 1 is read below
+            return;
+        }
+    }
+}
+
+template <class Ex>
+void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const float* param, SegmentsView segs,
+                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, bool slide = true) {
+    Memory& mem = ex.memory();
+    const uint32_t V = st.vertex_count;
+    Array<float> want(mem, V);
+    Array<uint32_t> along(mem, V), wins(mem, V), border(mem, V), may_slide(mem, V);
+    moves = Array<uint32_t>(mem, V);
+    moves.set_zero();
+    // the snapped attributes, updated round by round
+    out.allocate(mem, V);
+    out.copy_prefix_from(st, V);
+    snap_borders(ex, st, border.data(), may_slide.data());
+    hold_nodes_where_the_knife_turns(ex, st, segs, pos, may_slide.data());
+    const SnapView q{st.topo.corner_offsets.data(),
+                     st.topo.corners.data(),
+                     st.faces.data(),
+                     st.topo.face_edges.data(),
+                     st.topo.edge_faces.data(),
+                     st.topo.edges.data(),
+                     st.pinned.data(),
+                     status,
+                     param,
+                     segs.start_vertex,
+                     segs.end_vertex,
+                     may_slide.data(),
+                     border.data(),
+                     want.data(),
+                     along.data(),
+                     wins.data(),
+                     moves.data(),
+                     out.rest.data(),
+                     out.x.data()};
+    const VertexPointers attrs = out.pointers();
     for (int round = 0; round < (slide ? kSnapRounds : 0); ++round) {
-        // 1. what each node would do: slide along its nearest crossing's
-        // edge (not towards a node already on the knife)
+        ex.for_each(V, [=] TC_HD(uint32_t v) { want_slide(q, v); });
+        ex.for_each(V, [=] TC_HD(uint32_t v) { choose_slide_winner(q, v); });
+        ex.for_each(V, [=] TC_HD(uint32_t v) { veto_bad_slide(q, v); });
+        // step 3: the winners slide; their edge's far node is no winner, so
+        // every read sees values from before this pass
         ex.for_each(V, [=] TC_HD(uint32_t v) {
-            float best = 2.0f;
-            uint32_t to = kNone;
-            if (!mv[v] && !pinned[v] && v != start_vertex && v != end_vertex && sb[v]) {
-                for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
-                    const uint32_t f = corners[i] / 3, k = corners[i] % 3;
-                    for (uint32_t s = 1; s <= 2; ++s) {
-                        const uint32_t e = fe[3 * f + (k + s) % 3];
-                        const bool lo = edges[2 * e] == v;
-                        if (status[e] != (lo ? kEdgeSnapLo : kEdgeSnapHi)) continue;
-                        if (bd[v] && ef[2 * e + 1] != kNone) continue;  // a border node stays on its border
-                        const uint32_t o = lo ? edges[2 * e + 1] : edges[2 * e];
-                        if (mv[o]) continue;
-                        const float d = lo ? param[e] : 1.0f - param[e];
-                        if (d < best || (d == best && o < to)) {
-                            best = d;
-                            to = o;
-                        }
-                    }
-                }
-            }
-            wd[v] = best;
-            wa[v] = to;
-        });
-        // 2. an independent set: no neighbour nearer its crossing also
-        // wants to slide; and no face around the node degenerates
-        ex.for_each(V, [=] TC_HD(uint32_t v) {
-            wn[v] = 0;
-            const uint32_t to = wa[v];
-            if (to == kNone) return;
-            const float d = wd[v];
-            for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
-                const uint32_t f = corners[i] / 3;
-                for (uint32_t j = 0; j < 3; ++j) {
-                    const uint32_t u = faces[3 * f + j];
-                    if (u == v || wa[u] == kNone) continue;
-                    if (wd[u] < d || (wd[u] == d && u < v)) return;
-                }
-            }
-            wn[v] = 1;
-        });
-        ex.for_each(V, [=] TC_HD(uint32_t v) {
-            if (!wn[v]) return;
-            const uint32_t to = wa[v];
-            const float d = wd[v];
-            const vec3 Xn = lerp(orr[v], orr[to], d), xn = lerp(ox[v], ox[to], d);
-            for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
-                const uint32_t f = corners[i] / 3, k = corners[i] % 3;
-                const uint32_t a = faces[3 * f + (k + 1) % 3], b = faces[3 * f + (k + 2) % 3];
-                if (a == to || b == to) continue;  // shrinks along its side: stays a triangle
-                const vec3 n0 = cross(orr[a] - orr[v], orr[b] - orr[v]), n1 = cross(orr[a] - Xn, orr[b] - Xn);
-                const vec3 m0 = cross(ox[a] - ox[v], ox[b] - ox[v]), m1 = cross(ox[a] - xn, ox[b] - xn);
-                if (!(dot(n0, n1) >= 0.2f * dot(n0, n0)) || !(dot(m0, m1) > 0.0f) ||
-                    !(smallest_angle_sin2(Xn, orr[a], orr[b]) >= slide_keeps(smallest_angle_sin2(orr[v], orr[a], orr[b])))) {
-                    wn[v] = 2;  // stays; only its own entry is written, and only 1 is read below
-                    return;
-                }
-            }
-        });
-        // 3. the winners slide: their edge's far node is no winner, so every
-        // read below sees values from before this pass
-        ex.for_each(V, [=] TC_HD(uint32_t v) {
-            if (wn[v] != 1) return;
-            const uint32_t o = wa[v];
-            const float d = wd[v];
-            slide_vertex(op, v, o, d);
-            mv[v] = 1;
+            if (q.wins[v] != 1) return;
+            slide_vertex(attrs, v, q.along[v], q.want[v]);
+            q.moved[v] = 1;
         });
     }
 }
