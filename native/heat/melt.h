@@ -52,31 +52,31 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
     const float tm = melt_isoline(sp.melt_temperature), rim = sp.melt_temperature, snap = fmaxf(cp.snap, kMeltSnap);
     const float margin = cp.face_margin_used();
 
-    Array<uint32_t> est(mem, E), ebits(mem, E), code(mem, size_t(F) + 1);
-    Array<float> et(mem, E), fbary(mem, 3 * size_t(F));
-    uint32_t* es = est.data();
-    float* etp = et.data();
+    Array<uint32_t> edge_status(mem, E), edge_bits(mem, E), code(mem, size_t(F) + 1);
+    Array<float> edge_t(mem, E), face_bary(mem, 3 * size_t(F));
+    uint32_t* status = edge_status.data();
+    float* param = edge_t.data();
     const uint32_t* edges = st.topo.edges.data();
     const float* T = st.temperature.data();
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         float t;
-        es[e] = isoline_crossing(T[edges[2 * e]], T[edges[2 * e + 1]], tm, snap, t);
-        etp[e] = t;
+        status[e] = isoline_crossing(T[edges[2 * e]], T[edges[2 * e + 1]], tm, snap, t);
+        param[e] = t;
     });
-    codes_from_crossings(ex, st, es, etp, st.rest.data(), SegmentsView{nullptr, nullptr, 0}, margin, code.data(),
-                         fbary.data(), ebits.data());
-    const CutInfo ci{es, etp, ebits.data(), code.data(), fbary.data()};
+    codes_from_crossings(ex, st, status, param, st.rest.data(), SegmentsView{nullptr, nullptr, 0}, margin, code.data(),
+                         face_bary.data(), edge_bits.data());
+    const CutInfo ci{status, param, edge_bits.data(), code.data(), face_bary.data()};
     RefinedMesh rm = refine_mesh(ex, st, ci, nullptr, nullptr, cp.face_limit(), cp.vertex_limit());
 
     Array<uint32_t> keep(mem, rm.face_count);
-    uint32_t* kp = keep.data();
+    uint32_t* kept = keep.data();
     const uint32_t* rf = rm.faces.data();
     const float* rT = rm.temperature.data();
     ex.for_each(rm.face_count, [=] TC_HD(uint32_t f) {
         const float c = (rT[rf[3 * f]] + rT[rf[3 * f + 1]] + rT[rf[3 * f + 2]]) * (1.0f / 3.0f);
-        kp[f] = c > tm ? 0u : 1u;
+        kept[f] = c > tm ? 0u : 1u;
     });
-    ClothState out = keep_faces(ex, rm, rm.vertex_count, rf, rm.face_count, kp);
+    ClothState out = keep_faces(ex, rm, rm.vertex_count, rf, rm.face_count, kept);
     // What is left is at most at the melt temperature: a node kept on the rim
     // a hair above it would otherwise make the isoline between it and its
     // neighbours (all within a hair of it) cross their edges anywhere.
