@@ -58,6 +58,7 @@ TC_HD TC_INLINE uint32_t bit_index3(uint32_t one_hot) { return one_hot == 1u ? 0
 struct FacePorts {
     uint32_t cps = 0, nodes = 0, forced = 0, count = 0;
     float pb[3] = {0.0f, 0.0f, 0.0f};
+    float cp_t[3] = {0.0f, 0.0f, 0.0f};  // side k's CutPoint: its weight on corner (k + 1) % 3
     vec3 P[3];
 };
 
@@ -75,6 +76,7 @@ TC_HD TC_INLINE FacePorts face_ports(const uint32_t n[3], const uint32_t* face_e
             const uint32_t ka = (k + 1) % 3, kb = (k + 2) % 3;
             const float t = param[e];
             const float wa = (n[ka] == lo) ? 1.0f - t : t;
+            fp.cp_t[k] = wa;
             fp.pb[ka] += wa;
             fp.pb[kb] += 1.0f - wa;
         } else if (st == kEdgeSnapLo || st == kEdgeSnapHi) {
@@ -184,6 +186,32 @@ TC_HD TC_INLINE uint32_t two_port_code(uint32_t cps, uint32_t nodes) {
     return 3u << (10 + 2 * bit_index3((~nodes) & 7u));  // two nodes: the edge between them
 }
 
+// A turn of the knife this near (a fraction of the face's longest side) to
+// one of the face's two ports is dropped: the cut runs straight from port to
+// port. Kept, its face CutPoint and the port would be the ends of a short
+// boundary edge, and the face beside that edge a sliver (the turns of a
+// dragged or wavy knife left faces of 3 to 6 degrees). The boundary then
+// leaves the knife by at most that distance, where the knife turns.
+constexpr float kTurnNearPort = 0.1f;
+
+TC_HD TC_INLINE bool turn_near_a_port(const FacePorts& fp, const KnifeInFace& k) {
+    const vec3 turn = fp.P[0] * k.ib[0] + fp.P[1] * k.ib[1] + fp.P[2] * k.ib[2];
+    float longest2 = 0.0f, nearest2 = 1e30f;
+    for (uint32_t m = 0; m < 3; ++m) {
+        const vec3 side = fp.P[(m + 2) % 3] - fp.P[(m + 1) % 3];
+        longest2 = fmaxf(longest2, dot(side, side));
+        if ((fp.cps >> m) & 1u) {
+            const vec3 d = turn - (fp.P[(m + 1) % 3] * fp.cp_t[m] + fp.P[(m + 2) % 3] * (1.0f - fp.cp_t[m]));
+            nearest2 = fminf(nearest2, dot(d, d));
+        }
+        if ((fp.nodes >> m) & 1u) {
+            const vec3 d = turn - fp.P[m];
+            nearest2 = fminf(nearest2, dot(d, d));
+        }
+    }
+    return nearest2 < kTurnNearPort * kTurnNearPort * longest2;
+}
+
 template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
                   const uint32_t* status, const float* param, const vec3* pos, SegmentsView segs, float margin,
@@ -199,7 +227,8 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
             bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
             return;
         }
-        if (fp.count >= 1 && (k.inner > 0 || fp.count >= 3)) {
+        const bool straight = fp.count == 2 && k.inner == 1 && !k.tips && turn_near_a_port(fp, k);
+        if (fp.count >= 1 && ((k.inner > 0 && !straight) || fp.count >= 3)) {
             code |= 8u | (fp.nodes << 4);
             face_cutpoint(fp, k, margin, fb);
             // a tip only where the knife ends in a face it entered once: where

@@ -43,12 +43,60 @@ std::vector<Mesh> quality_meshes() {
     return ms;
 }
 
+double point_segment_distance(vec3 p, vec3 a, vec3 b) {
+    const double ux = b.x - a.x, uy = b.y - a.y, l2 = ux * ux + uy * uy;
+    double t = l2 > 0 ? ((p.x - a.x) * ux + (p.y - a.y) * uy) / l2 : 0.0;
+    t = std::max(0.0, std::min(1.0, t));
+    return std::hypot(p.x - a.x - t * ux, p.y - a.y - t * uy);
+}
+
+double mean_edge_length(const tc::HostMesh& m) {
+    double sum = 0;
+    for (size_t f = 0; f + 2 < m.faces.size(); f += 3)
+        for (int k = 0; k < 3; ++k)
+            sum += tc::length(m.positions[m.faces[f + (k + 1) % 3]] - m.positions[m.faces[f + k]]);
+    return sum / double(m.faces.size());
+}
+
+// How far the cut's boundary strays from a path (in the XY plane of the rest
+// shape): the farthest new boundary vertex from the path, and the farthest
+// turn of the path inside the cloth from the boundary (where a turn near a
+// port is cut straight across, the boundary leaves the knife there).
+double boundary_off_path(const tc::ClothSnapshot& s, uint32_t first_new, const std::vector<vec3>& path) {
+    std::vector<std::pair<uint32_t, uint32_t>> boundary;
+    for (const auto& kv : undirected_edges(s.faces))
+        if (kv.second == 1) boundary.push_back(kv.first);
+    double worst = 0;
+    for (const auto& e : boundary)
+        for (uint32_t v : {e.first, e.second}) {
+            if (v < first_new) continue;
+            double d = 1e30;
+            for (size_t j = 0; j + 1 < path.size(); ++j) d = std::min(d, point_segment_distance(s.rest[v], path[j], path[j + 1]));
+            worst = std::max(worst, d);
+        }
+    for (size_t j = 1; j + 1 < path.size(); ++j) {
+        const vec3 t = path[j];
+        if (!(t.x > 0.02f && t.x < 0.98f && t.y > 0.02f && t.y < 0.98f)) continue;
+        double d = 1e30;
+        for (const auto& e : boundary) d = std::min(d, point_segment_distance(t, s.rest[e.first], s.rest[e.second]));
+        worst = std::max(worst, d);
+    }
+    return worst;
+}
+
 double cut_strokes(const tc::HostMesh& m, const std::vector<std::vector<vec3>>& strokes, uint32_t expect_pieces,
-                   const std::string& where) {
+                   const std::string& where, double* off_path_edges = nullptr) {
     auto be = backend_under_test();
     auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
     for (const auto& st : strokes) c->cut(tc::knife_from_blade(st.data(), uint32_t(st.size()), vec3{0, 0, 0.1f}), true);
     const tc::ClothSnapshot s = c->snapshot();
+    if (off_path_edges) {
+        std::vector<vec3> path;
+        for (const auto& st : strokes)
+            for (const vec3& p : st)
+                if (path.empty() || !(tc::length(p - path.back()) == 0.0f)) path.push_back(p);
+        *off_path_edges = boundary_off_path(s, uint32_t(m.positions.size()), path) / mean_edge_length(m);
+    }
     expect_valid_mesh(s, total_area(m.positions, m.faces), where);
     EXPECT_EQ(c->pieces(nullptr), expect_pieces) << where;
     const double a = smallest_angle_deg(s.rest, s.faces);
@@ -80,8 +128,12 @@ TEST(CutQuality, AWaveInRandomStrokesKeepsItsFloor) {
         path.push_back(vec3{x, 0.5f + 0.15f * std::sin(6.0f * x), 0});
     }
     std::mt19937 rng(7);
-    for (const Mesh& x : quality_meshes())
-        EXPECT_GE(cut_strokes(x.m, split_path(path, 20, &rng), 2, x.name + ", wave in 20 strokes"), 3.0) << x.name;
+    for (const Mesh& x : quality_meshes()) {
+        double off = 0;
+        EXPECT_GE(cut_strokes(x.m, split_path(path, 20, &rng), 2, x.name + ", wave in 20 strokes", &off), 4.5) << x.name;
+        std::printf("  the boundary within %.3f mean edges of the knife\n", off);
+        EXPECT_LE(off, 0.15) << x.name << ": the boundary strays from the knife";
+    }
 }
 
 TEST(CutQuality, SixCrossingCutsKeepTheirFloor) {
