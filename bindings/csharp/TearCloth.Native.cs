@@ -1,4 +1,4 @@
-// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.4)
+// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.5)
 // as P/Invoke declarations and blittable structs, one to one with the header.
 //
 // Everything here is blittable: handles are IntPtr, buffers are raw
@@ -395,5 +395,9 @@ namespace TearCloth
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern Status tc_cloth_read_piece_ids(IntPtr cloth, uint* outIds, uint capacityVertices);
+
+        // since 1.5
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_cloth_read_new_pieces(IntPtr cloth, uint* outIds, uint capacity, out uint count);
     }
 }

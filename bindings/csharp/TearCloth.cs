@@ -684,6 +684,36 @@ namespace TearCloth
             ReadPieceIds(MemoryMarshal.Cast<int, uint>(ids));
         }
 
+        /// <summary>How many pieces came off since the last ReadNewPieces (marks nothing).</summary>
+        public int NewPieceCount
+        {
+            get
+            {
+                using (var l = Acquire())
+                {
+                    uint n;
+                    Check.Ok(Native.tc_cloth_read_new_pieces(l.Raw, null, 0, out n));
+                    return (int)n;
+                }
+            }
+        }
+
+        /// <summary>The ids (as ReadPieceIds numbers them now) of the pieces that came off
+        /// since the last call, ascending, into ids; returns how many. Of the parts of a split
+        /// piece, the one with the most vertices stays the piece it was. Throws
+        /// CapacityTooSmall (marking nothing) when ids is shorter than NewPieceCount.</summary>
+        public int ReadNewPieces(Span<uint> ids)
+        {
+            uint none = 0;  // an empty span still passes a buffer: a NULL one would only count
+            using (var l = Acquire())
+            fixed (uint* p = ids)
+            {
+                uint n;
+                Check.Ok(Native.tc_cloth_read_new_pieces(l.Raw, ids.Length > 0 ? p : &none, (uint)ids.Length, out n));
+                return (int)n;
+            }
+        }
+
         /// <summary>Fills every non-empty buffer in one call. Throws CapacityTooSmall
         /// (writing nothing) when a buffer is too small; see TryReadMesh to grow and retry.</summary>
         public MeshInfo ReadMesh(Span<float> positionsXyz, Span<float> normalsXyz, Span<float> uvs, Span<uint> indices)

@@ -349,6 +349,14 @@ public:
         check(tc_cloth_read_piece_ids(handle(), out.mutable_data(), vertex_count));
         return out;
     }
+    py::array_t<uint32_t> new_pieces() {
+        std::lock_guard<std::mutex> lock(ctx_->mutex());
+        uint32_t count = 0;
+        check(tc_cloth_read_new_pieces(handle(), nullptr, 0, &count));
+        py::array_t<uint32_t> out(static_cast<py::ssize_t>(count));
+        check(tc_cloth_read_new_pieces(handle(), count ? out.mutable_data() : nullptr, count, &count));
+        return out;
+    }
 
     // view_proj as the camera matrix M of the math convention (clip = M @ [x,y,z,1],
     // M[row, col]), a numpy (4, 4); or 16 numbers already in the C API's
@@ -685,7 +693,10 @@ void bind_cloth_cuts_and_topology(ClothClass& cloth_class) {
              "dict of positions (V,3), normals (V,3), uvs (V,2), indices (F,3) and topology_version, read in one call.")
         .def("events", &Cloth::events,
              "What happened since creation: dict of cuts, tears, melts, topology_changes, pieces, faces_cut.")
-        .def("piece_ids", &Cloth::piece_ids, "(V,) uint32 connected-piece id per vertex.");
+        .def("piece_ids", &Cloth::piece_ids, "(V,) uint32 connected-piece id per vertex.")
+        .def("new_pieces", &Cloth::new_pieces,
+             "(N,) uint32 ids (as piece_ids numbers them now) of the pieces that came off since the last call: "
+             "of the parts of a split piece, the one with the most vertices stays the piece it was.");
 }
 
 void bind_cloth(py::module_& m) {

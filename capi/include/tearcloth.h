@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 4
+#define TC_VERSION_MINOR 5
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -413,6 +413,19 @@ TC_API tc_status tc_cloth_read_events(const tc_cloth* cloth, tc_cloth_events* ou
  * Piece ids run from 0 to pieces - 1, ordered by their lowest vertex index. */
 TC_API tc_status tc_cloth_piece_count(const tc_cloth* cloth, uint32_t* out_pieces);
 TC_API tc_status tc_cloth_read_piece_ids(const tc_cloth* cloth, uint32_t* out_ids, uint32_t capacity_vertices);
+
+/* The pieces that came off since the last call (or since the cloth was
+ * made), for hosts that spawn an object per piece: their ids as
+ * tc_cloth_read_piece_ids numbers them now, ascending, and their count in
+ * *out_count. When cuts, tears or melts split a piece, the part with the most
+ * vertices (the lower id on a tie) stays the piece it was and every other part
+ * is new; a mesh made of several pieces starts with none new. A call that
+ * writes the ids marks them known, so the next call counts from now. With
+ * out_ids NULL (capacity 0) only the count is written and nothing is marked;
+ * with capacity below the count, TC_ERROR_CAPACITY_TOO_SMALL, the count is
+ * written and nothing is marked. Since 1.5. */
+TC_API tc_status tc_cloth_read_new_pieces(tc_cloth* cloth, uint32_t* out_ids_or_null, uint32_t capacity,
+                                          uint32_t* out_count);
 
 #ifdef __cplusplus
 }

@@ -1,5 +1,6 @@
 // api_cut.cpp - cutting (world, rest and screen space) and piece queries.
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 
 #include "api_guard.h"
@@ -119,6 +120,31 @@ TC_API tc_status tc_cloth_read_piece_ids(const tc_cloth* cloth, uint32_t* out_id
                                                           std::to_string(capacity_vertices) + " is less than the " +
                                                           std::to_string(n) + " vertices");
         co->impl->pieces(out_ids);
+        return TC_OK;
+    });
+}
+
+TC_API tc_status tc_cloth_read_new_pieces(tc_cloth* cloth, uint32_t* out_ids, uint32_t capacity, uint32_t* out_count) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CLOTH(cloth, co);
+        TC_REQUIRE_PTR(out_count);
+        const std::vector<uint32_t> fresh = co->impl->new_pieces();
+        const uint32_t n = uint32_t(fresh.size());
+        if (!out_ids) {
+            if (capacity != 0)
+                return error(TC_ERROR_NULL_POINTER, "tc_cloth_read_new_pieces: out_ids is NULL with capacity " +
+                                                        std::to_string(capacity));
+            *out_count = n;
+            return TC_OK;
+        }
+        if (capacity < n) {
+            *out_count = n;
+            return error(TC_ERROR_CAPACITY_TOO_SMALL, "tc_cloth_read_new_pieces: capacity " + std::to_string(capacity) +
+                                                          " is less than the " + std::to_string(n) + " new pieces");
+        }
+        co->impl->mark_pieces();
+        std::copy(fresh.begin(), fresh.end(), out_ids);
+        *out_count = n;
         return TC_OK;
     });
 }

@@ -97,6 +97,11 @@ public:
 
     // Connected pieces: returns their count; fills one id per vertex if asked.
     virtual uint32_t pieces(uint32_t* out_ids_or_null) = 0;
+    // The pieces that came off since the last mark_pieces() (or creation),
+    // ascending ids as pieces() numbers them (topology/new_pieces.h); and
+    // the mark: every piece now counts as known.
+    virtual std::vector<uint32_t> new_pieces() = 0;
+    virtual void mark_pieces() = 0;
 
     virtual ClothSnapshot snapshot() const = 0;
 };

@@ -25,6 +25,7 @@
 #include "tear/smallest_new_piece.h"
 #include "topology/build_topology.h"
 #include "topology/connected_pieces.h"
+#include "topology/new_pieces.h"
 
 namespace tc {
 
@@ -73,6 +74,7 @@ ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp, vec3 
     st.shrink.upload(std::vector<float>(V, 1.0f));
     st.faces = make_array(mem, m.faces);
     st.topo = build_topology(ex, V, st.faces.data(), st.face_count, false);  // validated on the host
+    connected_pieces(ex, st.topo, st.piece_tag.data());  // a mesh may come in several pieces: none is new
     st.con = build_constraints(ex, st, sp);
     return st;
 }
@@ -533,6 +535,17 @@ public:
         if (out) ids.download(out, st_.vertex_count);
         return n;
     }
+    std::vector<uint32_t> new_pieces() override {
+        const uint32_t V = st_.vertex_count;
+        Array<uint32_t> ids(ex_.memory(), V);
+        const uint32_t n = connected_pieces(ex_, st_.topo, ids.data());
+        std::vector<uint32_t> piece(V), tag(V);
+        ids.download_async(piece.data(), V);
+        st_.piece_tag.download_async(tag.data(), V);
+        ex_.memory().finish();
+        return pieces_that_came_off(piece, tag, n);
+    }
+    void mark_pieces() override { connected_pieces(ex_, st_.topo, st_.piece_tag.data()); }
 
     ClothSnapshot snapshot() const override {
         ClothSnapshot s;

@@ -47,10 +47,15 @@ struct Constraints {
 
 // What a vertex made on the old surface (a cut's CutPoint, a node slid or
 // moved along it) takes of an attribute: interpolated there (it is a point of
-// the old surface), or cleared (pins and pulls stay on the old vertices).
+// the old surface), cleared (pins and pulls stay on the old vertices), or
+// inherited from the first vertex it is made from (a label, such as the
+// piece a vertex belongs to: every vertex of an edge or face has the same).
 // Tags, so that a visitor's branches are chosen at compile time.
 struct Interpolated {};
 struct Cleared {};
+struct Inherited {};
+template <class Rule>
+constexpr bool is_inherited = std::is_same_v<Rule, Inherited>;
 template <class Rule>
 constexpr bool is_interpolated = std::is_same_v<Rule, Interpolated>;
 
@@ -69,6 +74,7 @@ struct VertexPointers {
     vec3* force;
     float* temperature;
     float* shrink;
+    uint32_t* piece_tag;
 };
 
 // f(out's array, in's array, rule) for every attribute of two pointer sets.
@@ -83,6 +89,7 @@ TC_HD TC_INLINE void visit_vertex_attributes(const VertexPointers& out, const Ve
     f(out.force, in.force, Cleared{});
     f(out.temperature, in.temperature, Interpolated{});
     f(out.shrink, in.shrink, Interpolated{});
+    f(out.piece_tag, in.piece_tag, Inherited{});
 }
 
 struct VertexAttributes {
@@ -95,6 +102,9 @@ struct VertexAttributes {
     Array<vec3> force;  // external force held on each vertex
     Array<float> temperature;  // degrees (the unit of the desc's temperatures)
     Array<float> shrink;       // rest-size factor left by heat, (0, 1]; 1 = unshrunk
+    // the piece the vertex belonged to when the host last asked for new pieces
+    // (topology/new_pieces.h): a piece split off since holds a tag another holds too
+    Array<uint32_t> piece_tag;
 
     // f(this's array, o's array) for every attribute, in VertexPointers' order.
     template <class F>
@@ -108,12 +118,14 @@ struct VertexAttributes {
         f(force, o.force);
         f(temperature, o.temperature);
         f(shrink, o.shrink);
+        f(piece_tag, o.piece_tag);
     }
     VertexPointers pointers() const {
         // (the arrays own device or host memory that kernels write: the
         // pointers are not const even from a const state)
         auto p = [](const auto& a) { return const_cast<std::remove_const_t<std::remove_pointer_t<decltype(a.data())>>*>(a.data()); };
-        return VertexPointers{p(x), p(v), p(rest), p(uv), p(pinned), p(pin_target), p(force), p(temperature), p(shrink)};
+        return VertexPointers{p(x), p(v), p(rest), p(uv), p(pinned), p(pin_target), p(force), p(temperature), p(shrink),
+                              p(piece_tag)};
     }
     void allocate(Memory& m, uint32_t n) {
         for_each_array(*this, [&](auto& a, auto&) { a = std::remove_reference_t<decltype(a)>(m, n); });
@@ -130,6 +142,8 @@ TC_HD TC_INLINE void lerp_vertex(const VertexPointers& out, uint32_t i, const Ve
     visit_vertex_attributes(out, in, [&](auto* o, const auto* s, auto rule) {
         if constexpr (is_interpolated<decltype(rule)>)
             o[i] = s[a] + (s[b] - s[a]) * t;
+        else if constexpr (is_inherited<decltype(rule)>)
+            o[i] = s[a];
         else
             o[i] = {};
     });
@@ -140,6 +154,8 @@ TC_HD TC_INLINE void bary_vertex(const VertexPointers& out, uint32_t i, const Ve
     visit_vertex_attributes(out, in, [&](auto* o, const auto* s, auto rule) {
         if constexpr (is_interpolated<decltype(rule)>)
             o[i] = s[a] * w0 + s[b] * w1 + s[c] * w2;
+        else if constexpr (is_inherited<decltype(rule)>)
+            o[i] = s[a];
         else
             o[i] = {};
     });

@@ -600,3 +600,95 @@ TEST_CASE("tears show in tc_cloth_read_events", "[events][tear]") {
     CHECK(e.topology_changes == e.tears + e.melts);
     CHECK(e.pieces == piece_count(c));
 }
+
+namespace {
+
+// The new pieces through tc_cloth_read_new_pieces (REQUIREs success).
+std::vector<uint32_t> new_pieces(tc_cloth* c) {
+    uint32_t n = kUntouched;
+    TC_CHECK_OK(tc_cloth_read_new_pieces(c, nullptr, 0, &n));
+    std::vector<uint32_t> ids(n + 1, kUntouched);
+    uint32_t m = kUntouched;
+    TC_CHECK_OK(tc_cloth_read_new_pieces(c, ids.data(), uint32_t(ids.size()), &m));
+    REQUIRE(m == n);
+    CHECK(ids[n] == kUntouched);
+    ids.resize(n);
+    return ids;
+}
+
+// The piece id of the vertex nearest (x, y) in the rest shape.
+uint32_t piece_at(tc_cloth* c, float x, float y) {
+    const std::vector<float> rest = rest_positions(c);
+    const std::vector<uint32_t> ids = piece_ids(c);
+    uint32_t best = 0;
+    double d = 1e30;
+    for (uint32_t i = 0; i < ids.size(); ++i) {
+        const double e = std::hypot(rest[3 * i] - x, rest[3 * i + 1] - y);
+        if (e < d) {
+            d = e;
+            best = i;
+        }
+    }
+    return ids[best];
+}
+
+}  // namespace
+
+TEST_CASE("new pieces: the parts a cut takes off a piece, the largest part staying the piece it was",
+          "[cut][pieces][events]") {
+    Context ctx;
+    tc_cloth* c = make_grid(ctx, 20, 20);
+    CHECK(new_pieces(c).empty());
+    // a strip of 0.3 off the bottom: the strip is new, the rest is not
+    const float across[6] = {-0.1f, 0.31f, 0.0f, 1.1f, 0.31f, 0.0f};
+    TC_CHECK_OK(tc_cloth_cut_rest(c, across, 2, kBlade, nullptr));
+    REQUIRE(piece_count(c) == 2u);
+    uint32_t n = kUntouched;
+    TC_CHECK_OK(tc_cloth_read_new_pieces(c, nullptr, 0, &n));  // a count only marks nothing
+    CHECK(n == 1u);
+    std::vector<uint32_t> small(1, kUntouched);
+    n = kUntouched;
+    TC_CHECK_FAILS(tc_cloth_read_new_pieces(c, small.data(), 0, &n), TC_ERROR_CAPACITY_TOO_SMALL);
+    CHECK(n == 1u);
+    CHECK(small[0] == kUntouched);
+    TC_CHECK_FAILS(tc_cloth_read_new_pieces(c, nullptr, 3, &n), TC_ERROR_NULL_POINTER);
+    TC_CHECK_FAILS(tc_cloth_read_new_pieces(c, small.data(), 1, nullptr), TC_ERROR_NULL_POINTER);
+    const std::vector<uint32_t> first = new_pieces(c);
+    REQUIRE(first.size() == 1u);
+    CHECK(first[0] == piece_at(c, 0.5f, 0.1f));
+    CHECK(first[0] != piece_at(c, 0.5f, 0.8f));
+    CHECK(new_pieces(c).empty());  // marked: nothing new since
+    // the upper part cut in two, 0.25 wide and 0.75 wide: the narrow part is new
+    const float down[6] = {0.26f, 1.1f, 0.0f, 0.26f, 0.33f, 0.0f};
+    const float on[6] = {0.26f, 0.33f, 0.0f, 0.26f, 0.2f, 0.0f};  // on through the crack made above
+    TC_CHECK_OK(tc_cloth_cut_rest(c, down, 2, kBlade, nullptr));
+    TC_CHECK_OK(tc_cloth_cut_rest(c, on, 2, kBlade, nullptr));
+    REQUIRE(piece_count(c) == 3u);
+    const std::vector<uint32_t> second = new_pieces(c);
+    REQUIRE(second.size() == 1u);
+    CHECK(second[0] == piece_at(c, 0.1f, 0.8f));
+    // ... and both new pieces at once when two come off between calls
+    const float strip1[6] = {0.62f, 1.1f, 0.0f, 0.62f, 0.2f, 0.0f};  // across the crack, ending in the bottom strip
+    const float strip2[6] = {0.82f, 1.1f, 0.0f, 0.82f, 0.2f, 0.0f};
+    TC_CHECK_OK(tc_cloth_cut_rest(c, strip1, 2, kBlade, nullptr));
+    TC_CHECK_OK(tc_cloth_cut_rest(c, strip2, 2, kBlade, nullptr));
+    REQUIRE(piece_count(c) == 5u);
+    const std::vector<uint32_t> third = new_pieces(c);
+    REQUIRE(third.size() == 2u);
+    // of 0.26..0.62, 0.62..0.82 and 0.82..1 across the top, the widest stays
+    const uint32_t mid = piece_at(c, 0.43f, 0.8f), a = piece_at(c, 0.72f, 0.8f), b = piece_at(c, 0.91f, 0.8f);
+    CHECK(std::find(third.begin(), third.end(), mid) == third.end());
+    CHECK(std::find(third.begin(), third.end(), a) != third.end());
+    CHECK(std::find(third.begin(), third.end(), b) != third.end());
+    CHECK(third[0] < third[1]);
+}
+
+TEST_CASE("new pieces: a mesh made of two pieces starts with none new", "[cut][pieces][events]") {
+    Context ctx;
+    const std::vector<float> pos{0, 0, 0, 1, 0, 0, 0, 1, 0, 3, 0, 0, 4, 0, 0, 3, 1, 0};
+    const std::vector<uint32_t> idx{0, 1, 2, 3, 4, 5};
+    tc_cloth* c = nullptr;
+    TC_CHECK_OK(tc_cloth_create_mesh(ctx, nullptr, pos.data(), 6, idx.data(), 6, nullptr, &c));
+    CHECK(piece_count(c) == 2u);
+    CHECK(new_pieces(c).empty());
+}

@@ -57,6 +57,11 @@ std::vector<ClothFn> cloth_functions() {
              return tc_cloth_piece_count(c, &n);
          }},
         {"tc_cloth_read_piece_ids", [cap](tc_cloth* c) { return tc_cloth_read_piece_ids(c, ubuf.data(), cap); }},
+        {"tc_cloth_read_new_pieces",
+         [cap](tc_cloth* c) {
+             uint32_t n;
+             return tc_cloth_read_new_pieces(c, ubuf.data(), cap, &n);
+         }},
     };
 }
 

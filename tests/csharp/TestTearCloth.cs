@@ -874,6 +874,32 @@ static unsafe class TestTearCloth
         }
     }
 
+    // A strip cut off the bottom of a wall is a new piece, the rest is not;
+    // counting marks nothing, reading marks the pieces known.
+    static void TestNewPieces()
+    {
+        using (var ctx = NewContext())
+        {
+            GridDesc g = Wall(20);
+            using (var c = Cloth.CreateGrid(ctx, g))
+            {
+                Check(c.NewPieceCount == 0 && c.ReadNewPieces(new uint[4]) == 0, "an uncut cloth has no new piece");
+                c.CutRest(new[] { new Vector3(-0.1f, 0.31f, 0), new Vector3(1.1f, 0.31f, 0) }, new Vector3(0, 0, 0.1f));
+                Check(c.PieceCount == 2, "the strip came off");
+                Check(c.NewPieceCount == 1 && c.NewPieceCount == 1, "counting does not mark");
+                ThrowsStatus(Status.CapacityTooSmall, "tc_cloth_read_new_pieces", () => c.ReadNewPieces(new uint[0]),
+                             "ReadNewPieces into an empty buffer");
+                var fresh = new uint[4];
+                int n = c.ReadNewPieces(fresh);
+                var ids = new uint[c.VertexCount];
+                c.ReadPieceIds(ids);
+                Check(n == 1 && fresh[0] == ids[GridIndex(g, 10, 0)] && fresh[0] != ids[GridIndex(g, 10, 20)],
+                      "the strip at the bottom is the new piece: " + n + " new, id " + fresh[0]);
+                Check(c.ReadNewPieces(fresh) == 0, "read: nothing is new any more");
+            }
+        }
+    }
+
     // An OpenGL camera built by hand, column-major, independent of
     // System.Numerics: clip = P * V * (p, 1).
     static double[] GlViewProj(Vector3 eye, Vector3 target, Vector3 up, double fovy, double aspect, double near, double far)
@@ -1358,6 +1384,7 @@ static unsafe class TestTearCloth
         Run("spheres", TestSpheres);
         Run("world cut, pieces, events, topology version", TestWorldCut);
         Run("rest cut", TestRestCut);
+        Run("new pieces", TestNewPieces);
         Run("screen cut", TestScreenCut);
         Run("ReadMesh", TestReadMesh);
         Run("budget", TestBudget);

@@ -66,6 +66,12 @@ def test_a_point_pull_tears_a_hanging_cloth_into_a_few_pieces(ctx, scenes_dir):
     areas = tcutil.piece_areas(cloth)
     face = 1.0 / len(faces)
     assert 2 <= cloth.piece_count() <= 3
+    # the torn-off pieces are new; the one still on the pins is the cloth it was
+    fresh = cloth.new_pieces()
+    ids = cloth.piece_ids()
+    assert len(fresh) == cloth.piece_count() - 1
+    assert ids[top] not in fresh and ids[grab] in fresh
+    assert len(cloth.new_pieces()) == 0
     assert areas.min() > 10 * face  # no crumbs
     assert areas.sum() == pytest.approx(1.0, rel=1e-4)
     assert np.all(np.isfinite(cloth.positions))
