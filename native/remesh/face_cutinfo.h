@@ -105,11 +105,20 @@ struct KnifeInFace {
     uint32_t inner = 0, tips = 0;
 };
 
+// A knife that ends this near (barycentric) a corner of a face ends at that
+// node: every face around the node would otherwise take the end as its own
+// crack tip, and their tips' CutPoints, pushed inside each face, would cut a
+// crumb out around the node (seen for a knife run along a grid's edges to a
+// node).
+constexpr float kTipOnCorner = 1e-3f;
+
 TC_HD TC_INLINE KnifeInFace knife_in_face(const vec3 P[3], const SegmentsView& segs) {
     KnifeInFace k;
     for (uint32_t i = 0; i < segs.count; ++i) {
         float t, u, v;
         if (segment_triangle(segs.p[i], segs.q[i], P[0], P[1], P[2], t, u, v)) {
+            const bool tip_line = i == segs.start_line || i == segs.end_line;
+            if (tip_line && fmaxf(1.0f - u - v, fmaxf(u, v)) > 1.0f - kTipOnCorner) continue;
             k.ib[0] += 1.0f - u - v;
             k.ib[1] += u;
             k.ib[2] += v;

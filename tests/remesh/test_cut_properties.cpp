@@ -208,3 +208,42 @@ TEST(CutProperties, RepeatingACutAlongItsOwnBoundaryChangesNothing) {
     EXPECT_EQ(c->face_count(), f);
     EXPECT_EQ(c->pieces(nullptr), 2u);
 }
+
+// A knife run exactly along a grid's edges, from node to node, to a node
+// inside the cloth: the crack ends at that node. Every face around the node
+// used to take the knife's end as its crack tip and cut a crumb out round it.
+TEST(CutProperties, AKnifeAlongEdgesEndingAtANodeCutsNoCrumb) {
+    auto be = backend_under_test();
+    const tc::HostMesh m = grid_mesh(20, 20);
+    struct Case {
+        float crack_y, end_y;  // crack_y < 0: no crack across first
+        std::vector<double> areas;  // of the pieces, largest first
+    };
+    const std::vector<Case> cases = {
+        {-1.0f, 0.2f, {1.0}},           // a slit from the top border: no piece comes off
+        {-1.0f, -0.1f, {0.6, 0.4}},     // through: the halves either side of x = 0.6
+        {0.31f, 0.2f, {0.69 * 0.6, 0.31, 0.69 * 0.4}},  // across a crack, on into the strip below it
+    };
+    for (const Case& k : cases) {
+        auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
+        if (k.crack_y > 0) {
+            const vec3 p[2] = {vec3{-0.1f, k.crack_y, 0}, vec3{1.1f, k.crack_y, 0}};
+            ASSERT_GT(c->cut(tc::knife_from_blade(p, 2, vec3{0, 0, 0.1f}), true), 0u);
+        }
+        const vec3 q[2] = {vec3{0.6f, 1.1f, 0}, vec3{0.6f, k.end_y, 0}};
+        ASSERT_GT(c->cut(tc::knife_from_blade(q, 2, vec3{0, 0, 0.1f}), true), 0u);
+        const tc::ClothSnapshot s = c->snapshot();
+        const std::string where = "crack " + std::to_string(k.crack_y) + ", end " + std::to_string(k.end_y);
+        expect_valid_mesh(s, 1.0, where);
+        std::vector<uint32_t> ids(s.x.size());
+        std::vector<double> a(c->pieces(ids.data()), 0.0);
+        for (size_t f = 0; f < s.faces.size() / 3; ++f)
+            a[ids[s.faces[3 * f]]] += tri_area(s.rest[s.faces[3 * f]], s.rest[s.faces[3 * f + 1]], s.rest[s.faces[3 * f + 2]]);
+        std::sort(a.rbegin(), a.rend());
+        std::vector<double> want = k.areas;
+        std::sort(want.rbegin(), want.rend());
+        ASSERT_EQ(a.size(), want.size()) << where << ": a crumb came off";
+        // the crack across at y = 0.31 snaps within a tenth of a cell (0.005 m)
+        for (size_t i = 0; i < a.size(); ++i) EXPECT_NEAR(a[i], want[i], 0.005) << where << ", piece " << i;
+    }
+}
