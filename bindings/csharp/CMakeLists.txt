@@ -52,6 +52,17 @@ if((NOT DEFINED TC_BUILD_TESTS OR TC_BUILD_TESTS) AND EXISTS ${_tc_cs_test_sourc
     COMMENT "Compiling the C# tests csharp_tests.exe"
     VERBATIM)
   list(APPEND _tc_cs_outputs ${_tc_cs_exe})
+  # the getting-started program (docs/getting-started-csharp.md), run as a test
+  get_filename_component(_tc_cs_hello_source ${CMAKE_CURRENT_SOURCE_DIR}/../../sample_host/Hello.cs ABSOLUTE)
+  set(_tc_cs_hello_exe ${CMAKE_CURRENT_BINARY_DIR}/hello_csharp.exe)
+  add_custom_command(
+    OUTPUT ${_tc_cs_hello_exe}
+    BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/hello_csharp.exe.mdb
+    COMMAND ${TC_MCS_EXECUTABLE} ${TC_MCS_FLAGS} -target:exe -r:${_tc_cs_dll} -out:${_tc_cs_hello_exe} ${_tc_cs_hello_source}
+    DEPENDS ${_tc_cs_hello_source} ${_tc_cs_dll}
+    COMMENT "Compiling the C# getting-started program hello_csharp.exe"
+    VERBATIM)
+  list(APPEND _tc_cs_outputs ${_tc_cs_hello_exe})
 endif()
 
 add_custom_target(tearcloth_csharp ALL DEPENDS ${_tc_cs_outputs})
@@ -78,4 +89,11 @@ if(_tc_cs_tests)
     ENVIRONMENT_MODIFICATION "${_tc_cs_path_var}=path_list_prepend:$<TARGET_FILE_DIR:tearcloth>"
     LABELS "csharp"
     TIMEOUT 300)
+  add_test(NAME hello_csharp
+    COMMAND ${TC_MONO_EXECUTABLE} --debug ${_tc_cs_hello_exe}
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(hello_csharp PROPERTIES
+    ENVIRONMENT_MODIFICATION "${_tc_cs_path_var}=path_list_prepend:$<TARGET_FILE_DIR:tearcloth>"
+    LABELS "csharp"
+    TIMEOUT 120)
 endif()
