@@ -223,6 +223,23 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                     violation("read_mesh disagrees with the single reads");
                 break;
             }
+            case 11: {  // new pieces: ids of live pieces, ascending, fewer than the pieces; read marks them
+                uint32_t pieces = 0, n = 0, again = 1;
+                std::vector<uint32_t> ids(16);
+                const uint32_t cap = in.u8() % 17;
+                s = tc_cloth_read_new_pieces(c, ids.data(), cap, &n);
+                if (tc_cloth_piece_count(c, &pieces) != TC_OK) violation("piece_count failed");
+                if (s == TC_OK) {
+                    if (n > cap || (pieces && n >= pieces)) violation("more new pieces than could be");
+                    for (uint32_t k = 0; k < n; ++k)
+                        if (ids[k] >= pieces || (k && ids[k] <= ids[k - 1])) violation("a new piece id out of order");
+                    if (tc_cloth_read_new_pieces(c, nullptr, 0, &again) != TC_OK || again != 0)
+                        violation("pieces read as new stay new");
+                } else if (s != TC_ERROR_CAPACITY_TOO_SMALL || n <= cap) {
+                    violation("read_new_pieces failed with room enough");
+                }
+                break;
+            }
             default: s = tc_cloth_step(c, in.f32(0.05f)); break;
         }
         const State after = read_state(c);
