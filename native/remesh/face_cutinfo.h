@@ -44,7 +44,9 @@ TC_HD TC_INLINE bool knife_enters_corner(const vec3 P[3], uint32_t m, vec3 kn, v
 }
 
 // A crack tip whose CutPoint would lie within this (barycentric) distance of
-// the one node port of its face ends at that node instead, where it may.
+// the one port of its face (the edge CutPoint it entered through, or a
+// snapped node) ends at that port instead, where it may: so near, the two
+// would be the ends of a short boundary edge with a sliver beside it.
 constexpr float kTipNearPort = 0.25f;
 
 TC_HD TC_INLINE uint32_t popcount3(uint32_t m) { return (m & 1u) + ((m >> 1) & 1u) + ((m >> 2) & 1u); }
@@ -155,13 +157,13 @@ TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const
     // through (snapped) if the knife comes from no tip (a stroke going on from
     // a tip at a node would start off the knife there; and the vertex a knife
     // goes on from must stay a port, or the stroke would cut nothing). It is
-    // where no point is far enough inside, or, for such a node, where the one
-    // that is lies that near it.
+    // where no point is far enough inside, or where the one that is lies
+    // within kTipNearPort of the port.
     const bool fresh = segs.start_vertex == kNone && segs.end_vertex == kNone;
     const bool port_may_end = other_end_at_tip && (fp.cps != 0u || (fresh && (fp.nodes & ~fp.forced) != 0u));
     float gap2 = 0.0f;
     for (int i = 0; i < 3; ++i) gap2 += (k.ib[i] - fp.pb[i]) * (k.ib[i] - fp.pb[i]) * hi * hi;
-    if (port_may_end && (!(lo <= hi) || (fresh && fp.cps == 0u && gap2 < kTipNearPort * kTipNearPort))) return true;
+    if (port_may_end && (!(lo <= hi) || ((fp.cps != 0u || fresh) && gap2 < kTipNearPort * kTipNearPort))) return true;
     if (lo <= hi)
         for (int i = 0; i < 3; ++i) k.ib[i] = fp.pb[i] + (k.ib[i] - fp.pb[i]) * hi;
     return false;
