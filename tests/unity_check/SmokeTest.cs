@@ -4,6 +4,7 @@
 // GameObject's local space, one child per piece, disposal, and no allocation
 // per frame. Run by check.sh when libtearcloth is found.
 using System;
+using System.Collections.Generic;
 using System.Reflection;
 using TearCloth;
 using TearCloth.Samples;
@@ -122,12 +123,18 @@ internal static class SmokeTest
         Mesh mesh = b.GetComponent<MeshFilter>().sharedMesh;
         Cloth cloth = b.Cloth;
         Context context = b.Context;
+        var cameOff = new List<int>();
+        b.PieceCameOff += id => cameOff.Add(id);
         Frame(b);
+        Expect(cameOff.Count == 0, "before the cut: no piece came off");
         // World y = 0.5 is local y = -0.5, the middle of the cloth; a cut at
         // local 0.5 would miss it.
         int faces = b.Cut(new[] { new Vector3(-0.7f, 0.5f, 0f), new Vector3(0.7f, 0.5f, 0f) }, new Vector3(0f, 0f, 0.1f));
         Expect(faces > 0 && cloth.PieceCount == 2, "world cut: " + faces + " faces cut, " + cloth.PieceCount + " pieces");
         b.SendMessage("LateUpdate");
+        b.SendMessage("LateUpdate");
+        Expect(cameOff.Count == 1 && cameOff[0] >= 0 && cameOff[0] < 2,
+               "world cut: PieceCameOff raised once, for one of the two pieces (" + cameOff.Count + " times)");
         Expect(mesh.vertexCount == cloth.VertexCount && mesh.triangles.Length == cloth.IndexCount,
                "world cut: the mesh took the new counts (" + mesh.vertexCount + " vertices)");
 

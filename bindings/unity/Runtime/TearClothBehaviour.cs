@@ -113,6 +113,7 @@ namespace TearCloth
         private Vector3[] _pieceNormals = new Vector3[0];
         private Vector2[] _pieceUvs = new Vector2[0];
         private int _pieceCount;
+        private uint[] _freshPieces = new uint[4];
         private readonly List<PieceView> _pieceViews = new List<PieceView>();
 
         // Cut scratch, reused from call to call.
@@ -145,6 +146,12 @@ namespace TearCloth
 
         /// <summary>Takes effect at the next frame's upload.</summary>
         public bool SpawnPieces { get { return spawnPieces; } set { spawnPieces = value; } }
+
+        /// <summary>Raised in LateUpdate for each piece that came off since the last
+        /// frame (a cut, tear or melt split a piece), with its id as Cloth.ReadPieceIds
+        /// numbers it now: of the parts of a split piece, the one with the most vertices
+        /// stays the piece it was. For sounds, scores or objects of a host's own.</summary>
+        public event Action<int> PieceCameOff;
 
         /// <summary>The context, for scripts that need the rest of the layer; null
         /// when creation failed.</summary>
@@ -362,6 +369,7 @@ namespace TearCloth
                 _indexCount = info.IndexCount;
                 _topologyVersion = info.TopologyVersion;
                 _topologyCurrent = true;
+                RaisePiecesCameOff();
                 if (_flipV)
                     for (int i = 0; i < _vertexCount; ++i) _uvs[i].y = 1f - _uvs[i].y;
             }
@@ -378,6 +386,17 @@ namespace TearCloth
                     foreach (PieceView view in _pieceViews) view.GameObject.SetActive(false);
                 _piecesShown = pieces;
             }
+        }
+
+        private void RaisePiecesCameOff()
+        {
+            int n = _cloth.NewPieceCount;
+            if (n == 0) return;
+            if (_freshPieces.Length < n) _freshPieces = new uint[n];
+            n = _cloth.ReadNewPieces(_freshPieces);  // marks them: each is raised once
+            Action<int> handler = PieceCameOff;
+            if (handler != null)
+                for (int k = 0; k < n; ++k) handler((int)_freshPieces[k]);
         }
 
         // Positions and normals every frame; uvs and indices only when the
