@@ -8,6 +8,7 @@
 #include <string>
 
 #include "backends/cloth.h"
+#include "backends/cloth_setup.h"
 #include "core/cloth_state.h"
 #include "core/error.h"
 #include "exec/stamps.h"
@@ -16,6 +17,7 @@
 #include "heat/heat_shrink.h"
 #include "heat/melt.h"
 #include "remesh/crack_tips.h"
+#include "remesh/knife_onto_tip.h"
 #include "remesh/cut_mesh.h"
 #include "remesh/knife_bounds.h"
 #include "solver/build_constraints.h"
@@ -28,66 +30,6 @@
 #include "topology/new_pieces.h"
 
 namespace tc {
-
-// Where the cloth's local frame sits in the world. Float positions far from
-// the origin cannot hold a substep's motion (at 1000 m a float step is 6e-5 m,
-// more than gravity moves a cloth in 1/600 s), so a cloth made far away is
-// simulated relative to an anchor at its centre (per axis; 0 within 32 m of
-// the origin, where floats are fine). Subtracting a float anchor from a
-// coordinate within a factor of two of it is exact (Sterbenz), so positions
-// near the cloth, pins and read-backs round-trip bit for bit.
-inline vec3 choose_anchor(const std::vector<vec3>& p) {
-    if (p.empty()) return vec3{0, 0, 0};
-    vec3 lo = p[0], hi = p[0];
-    for (const vec3& q : p) {
-        lo = vec3{fminf(lo.x, q.x), fminf(lo.y, q.y), fminf(lo.z, q.z)};
-        hi = vec3{fmaxf(hi.x, q.x), fmaxf(hi.y, q.y), fmaxf(hi.z, q.z)};
-    }
-    auto axis = [](float a, float b) {
-        const double c = 0.5 * (double(a) + double(b));
-        return std::fabs(c) < 32.0 ? 0.0f : float(c);
-    };
-    return vec3{axis(lo.x, hi.x), axis(lo.y, hi.y), axis(lo.z, hi.z)};
-}
-
-template <class Ex>
-ClothState upload_state(Ex& ex, const HostMesh& m, const SolverParams& sp, vec3 anchor) {
-    Memory& mem = ex.memory();
-    ClothState st;
-    const uint32_t V = static_cast<uint32_t>(m.positions.size());
-    st.vertex_count = V;
-    st.face_count = static_cast<uint32_t>(m.faces.size() / 3);
-    std::vector<vec3> local(m.positions);
-    for (vec3& q : local) q = q - anchor;
-    st.allocate(mem, V);
-    st.x.upload(local);
-    st.rest.upload(local);
-    st.v.set_zero();
-    if (m.uvs.size() == V)
-        st.uv.upload(m.uvs);
-    else
-        st.uv.set_zero();
-    st.pinned.set_zero();
-    st.pin_target.set_zero();
-    st.force.set_zero();
-    st.temperature.upload(std::vector<float>(V, sp.ambient_temperature));
-    st.shrink.upload(std::vector<float>(V, 1.0f));
-    st.faces = make_array(mem, m.faces);
-    st.topo = build_topology(ex, V, st.faces.data(), st.face_count, false);  // validated on the host
-    connected_pieces(ex, st.topo, st.piece_tag.data());  // a mesh may come in several pieces: none is new
-    st.con = build_constraints(ex, st, sp);
-    return st;
-}
-
-// The mean rest length of the mesh's edges (each inner edge counted twice):
-// the scale of a crack's step.
-inline float mean_edge_length(const HostMesh& m) {
-    double sum = 0;
-    for (size_t f = 0; f + 2 < m.faces.size(); f += 3)
-        for (int k = 0; k < 3; ++k)
-            sum += length(m.positions[m.faces[f + (k + 1) % 3]] - m.positions[m.faces[f + k]]);
-    return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size()));
-}
 
 // A pull accelerates a vertex as if it weighed at least this fraction of the
 // cloth's mean vertex mass (as created).
@@ -108,28 +50,9 @@ inline float polyline_length(const Knife& k) {
 // the cloth before its crossings (knife_bounds.h).
 constexpr float kLongBlade = 64.0f;
 
-inline float bounds_diagonal(const std::vector<vec3>& p) {
-    if (p.empty()) return 0.0f;
-    vec3 lo = p[0], hi = p[0];
-    for (const vec3& q : p) {
-        lo = vec3{fminf(lo.x, q.x), fminf(lo.y, q.y), fminf(lo.z, q.z)};
-        hi = vec3{fmaxf(hi.x, q.x), fmaxf(hi.y, q.y), fmaxf(hi.z, q.z)};
-    }
-    return length(hi - lo);
-}
-
 // A tear never cuts off a piece of less rest area than this many of the
 // cloth's mean faces (as created).
 constexpr uint32_t kMinTornPieceFaces = 12;
-
-inline float mean_face_area(const HostMesh& m) {
-    double sum = 0;
-    for (size_t f = 0; f + 2 < m.faces.size(); f += 3) {
-        const vec3 a = m.positions[m.faces[f]];
-        sum += 0.5 * double(length(cross(m.positions[m.faces[f + 1]] - a, m.positions[m.faces[f + 2]] - a)));
-    }
-    return m.faces.empty() ? 0.0f : float(sum / double(m.faces.size() / 3));
-}
 
 template <class T>
 void write_one(Array<T>& a, uint32_t i, const T& value) {
@@ -487,7 +410,7 @@ public:
             knife.a[j] = knife.a[j] + shift;
             knife.b[j] = knife.b[j] + shift;
             (end == 0 ? knife.start_vertex : knife.end_vertex) = t.vertex;
-            if (from[1 - end] < 0 && within(knife, t.at, 0.5f * edge_)) {
+            if (from[1 - end] < 0 && knife_within(knife, t.at, 0.5f * edge_)) {
                 tips_.move(from[end], end == 0 ? last : first);
                 return 0;
             }
@@ -638,43 +561,6 @@ private:
         tethers_cut_ = u.tethers_cut;
         tear_budget_ = u.tear_budget;
         refused_start_ = u.refused_start;
-    }
-
-    // Drops the knife's inner pairs within d of a tip it starts (end 0) or
-    // ends (end 1) at: a turn a hair from the tip vertex would put a face
-    // CutPoint beside it, and the margin moves that point off the knife.
-    static void drop_turns_near(Knife& k, int end, vec3 p, float d) {
-        while (k.size() > 2) {
-            const uint32_t j = end == 0 ? 1 : k.size() - 2;
-            if (!(line_distance2(k, j, p) < d * d)) break;
-            k.a.erase(k.a.begin() + j);
-            k.b.erase(k.b.begin() + j);
-            if (j < k.given.size()) k.given.erase(k.given.begin() + j);
-        }
-    }
-    // How far line j of the ribbon moves to pass through a tip at p. A blade
-    // line is centred on it. A camera ray (a screen knife, near plane to far
-    // plane) only moves across itself: centring it would slide it metres
-    // along its length, and the ribbon between it and the next ray, which
-    // still starts at the near plane, would fold over and miss the cloth.
-    static vec3 shift_onto_tip(const Knife& k, uint32_t j, vec3 p) {
-        const vec3 shift = p - (k.a[j] + k.b[j]) * 0.5f, u = k.b[j] - k.a[j];
-        const float uu = dot(u, u), s = uu > 0.0f ? dot(p - k.a[j], u) / uu : -1.0f;
-        if (!k.screen || !(s > 0.0f && s < 1.0f)) return shift;
-        return shift - u * (dot(shift, u) / uu);
-    }
-    // True if every line of the knife's ribbon passes within d of p.
-    static bool within(const Knife& k, vec3 p, float d) {
-        for (uint32_t j = 0; j < k.size(); ++j)
-            if (!(line_distance2(k, j, p) < d * d)) return false;
-        return true;
-    }
-    // Squared distance from p to the line of the ribbon's pair j.
-    static float line_distance2(const Knife& k, uint32_t j, vec3 p) {
-        const vec3 u = k.b[j] - k.a[j], r = p - k.a[j];
-        const float uu = dot(u, u);
-        const vec3 off = uu > 0.0f ? r - u * (dot(r, u) / uu) : r;
-        return dot(off, off);
     }
 
     // Objects with a centre c (colliders, heat sources) in the local frame,
