@@ -95,9 +95,13 @@ target_link_libraries(tearcloth_objects PUBLIC Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   # -ffp-contract=off: no fused multiply-adds, so that the CPU backend does the
   # same IEEE operations as the GPU (built with --fmad=false) and both give
-  # bit-identical meshes and near-identical trajectories.
+  # bit-identical meshes and near-identical trajectories. -fno-math-errno and
+  # -fno-trapping-math change no result (nothing reads errno or the floating-
+  # point flags): sqrtf becomes one instruction, and a select between two
+  # computed values need not be a branch, so that the solver's batches of
+  # elements vectorise (backends/pd_frame_team.h).
   target_compile_options(tearcloth_objects PRIVATE
-    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -ffp-contract=off>)
+    $<$<COMPILE_LANGUAGE:CXX>:-Wall -Wextra -ffp-contract=off -fno-math-errno -fno-trapping-math>)
 endif()
 if(TC_HAVE_CUDA)
   find_package(CUDAToolkit REQUIRED)

@@ -4,6 +4,7 @@
 #include <string>
 
 #include "backends/cloth_on.h"
+#include "backends/pd_frame_team.h"  // the frame job CpuExec::kHasFrameKernel promises
 #include "exec/cpu_exec.h"
 
 namespace tc {

@@ -48,8 +48,9 @@ public:
 class CpuExec {
 public:
     static constexpr bool is_device = false;
-    // No kernel runs a whole frame of substeps (solver/pd_step.h, SubstepSchedule).
-    static constexpr bool kHasFrameKernel = false;
+    // A whole frame of substeps runs as one job of the pool, every thread
+    // walking SubstepSchedule between barriers (backends/pd_frame_team.h).
+    static constexpr bool kHasFrameKernel = true;
     // Timing slots: one per Stamp (exec/stamps.h).
     static constexpr int kStampSlots = kStampCount;
     void activate() const {}
@@ -89,6 +90,23 @@ public:
     template <class F>
     void run_chunks(int chunks, const F& f) {
         pool_.run(uint32_t(chunks), [&](uint32_t c) { f(int(c)); });
+    }
+
+    // Calls f(t, n) once on each of the n = threads() threads, all at once,
+    // so that they may wait for each other (TeamBarrier). f must not throw
+    // while another thread could be waiting for it.
+    template <class F>
+    void run_team(const F& f) {
+        ++launches_;
+        const uint32_t n = uint32_t(threads_);
+        if (n == 1) {
+            f(0u, 1u);
+            return;
+        }
+        // a thread that takes a chunk stays in it until every thread has
+        // arrived at the first barrier, so no thread takes two: each of the
+        // n chunks runs on its own thread
+        pool_.run(n, [&](uint32_t t) { f(t, n); });
     }
 
     // The same as exclusive_scan without reading the total back (that costs

@@ -70,9 +70,11 @@ TC_HD TC_INLINE float principal_stretch(vec3 c0, vec3 c1, float& vx, float& vy) 
     return sqrtf(half_tr + disc);
 }
 
-// Projection of F = [c0 c1] onto deformations whose singular values lie in
-// [smin, smax]: P = U clamp(S) V^T.
-TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, vec3& p0, vec3& p1) {
+// Projection of a thin F = [c0 c1] (s2 at most a hundredth of s1), by its
+// singular vectors, whose error does not grow with s1 / s2 as that of
+// project_strain's product form would; a (nearly) collapsed F does not tell
+// u2, and any unit vector orthogonal to u1 will do.
+TC_HD TC_INLINE void project_strain_thin(vec3 c0, vec3 c1, float smin, float smax, vec3& p0, vec3& p1) {
     float vx, vy;
     const float s1 = principal_stretch(c0, c1, vx, vy);
     // s2 from |c0 x c1| = s1 s2 rather than sqrt(l2): half_tr - disc cancels
@@ -93,7 +95,6 @@ TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, ve
         u2 = f2 - u1 * dot(f2, u1);  // orthogonal to u1 to rounding
         u2 = u2 * (1.0f / length(u2));
     } else {
-        // (nearly) collapsed triangle: any unit vector orthogonal to u1
         const vec3 axis = (fabsf(u1.x) < 0.577f) ? vec3{1.0f, 0.0f, 0.0f}
                           : (fabsf(u1.y) < 0.577f) ? vec3{0.0f, 1.0f, 0.0f}
                                                    : vec3{0.0f, 0.0f, 1.0f};
@@ -104,6 +105,90 @@ TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, ve
     // P = t1 u1 v1^T + t2 u2 v2^T
     p0 = u1 * (t1 * vx) + u2 * (t2 * -vy);
     p1 = u1 * (t1 * vy) + u2 * (t2 * vx);
+}
+
+// Projection of F = [c0 c1] onto deformations whose singular values lie in
+// [smin, smax]: P = U clamp(S) V^T, computed as P = F M with the symmetric
+// 2x2 M = V diag(t1 / s1, t2 / s2) V^T = k2 I + (k1 - k2) v1 v1^T, and
+// v1 v1^T = (F^T F - s2^2 I) / (s1^2 - s2^2): three square roots and no
+// singular vector, the inner loop of the solver. Its error grows with s1 / s2
+// (k2 - k1 times the rounding of v1 v1^T), so it answers false for a thin F
+// (s2 at most a hundredth of s1), which takes project_strain_thin. Without a
+// branch (every choice a select), so that the CPU backend's batches of faces
+// vectorise (backends/pd_frame_team.h); p0 and p1 are garbage where false.
+TC_HD TC_INLINE bool project_strain_regular(vec3 c0, vec3 c1, float smin, float smax, vec3& p0, vec3& p1) {
+    const float a = dot(c0, c0), b = dot(c0, c1), c = dot(c1, c1);
+    const float half_tr = 0.5f * (a + c), hd = 0.5f * (a - c);
+    const float disc = sqrtf(hd * hd + b * b);
+    const float s1 = sqrtf(half_tr + disc);
+    // s2 from |c0 x c1| = s1 s2 rather than sqrt(half_tr - disc), which
+    // cancels when the triangle is nearly collapsed, and the noise would pass
+    // for a singular value
+    const bool open = s1 > 1e-12f;
+    const float s2 = open ? length(cross(c0, c1)) / (open ? s1 : 1.0f) : 0.0f;
+    const bool regular = s2 > 1e-2f * s1;
+    const float k1 = clampf(s1, smin, smax) / (open ? s1 : 1.0f);
+    const float k2 = clampf(s2, smin, smax) / (regular ? s2 : 1.0f);
+    // v1 v1^T; with s1 = s2 any unit v1 will do, and k1 = k2 there
+    const bool distinct = disc > 1e-20f;
+    const float inv = 0.5f / (distinct ? disc : 1.0f);
+    const float dk = k1 - k2;
+    const float m00 = k2 + dk * (distinct ? (hd + disc) * inv : 1.0f);
+    const float m01 = dk * (distinct ? b * inv : 0.0f);
+    const float m11 = k2 + dk * (distinct ? (disc - hd) * inv : 0.0f);
+    p0 = c0 * m00 + c1 * m01;
+    p1 = c0 * m01 + c1 * m11;
+    return regular;
+}
+
+TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, vec3& p0, vec3& p1) {
+    if (!project_strain_regular(c0, c1, smin, smax, p0, p1)) project_strain_thin(c0, c1, smin, smax, p0, p1);
+}
+
+// The stretch terms w (P(F) - F) G_k of a face for its three corners, from
+// its corner positions xs[3], rest frame dinv[4] and weight w. False (and
+// garbage out) where F is thin: then stretch_terms gives them.
+TC_HD TC_INLINE bool stretch_terms_regular(const vec3 xs[3], const float dinv[4], float w, float smin, float smax,
+                                           vec3 out[3]) {
+    vec2 G[3];
+    triangle_gradients(dinv, G);
+    vec3 c0, c1, p0, p1;
+    deformation(xs, G, c0, c1);
+    const bool regular = project_strain_regular(c0, c1, smin, smax, p0, p1);
+    const vec3 r0 = (p0 - c0) * w, r1 = (p1 - c1) * w;
+    for (int k = 0; k < 3; ++k) out[k] = r0 * G[k].x + r1 * G[k].y;
+    return regular;
+}
+
+TC_HD TC_INLINE void stretch_terms(const vec3 xs[3], const float dinv[4], float w, float smin, float smax,
+                                   vec3 out[3]) {
+    if (stretch_terms_regular(xs, dinv, w, smin, smax, out)) return;
+    vec2 G[3];
+    triangle_gradients(dinv, G);
+    vec3 c0, c1, p0, p1;
+    deformation(xs, G, c0, c1);
+    project_strain_thin(c0, c1, smin, smax, p0, p1);
+    const vec3 r0 = (p0 - c0) * w, r1 = (p1 - c1) * w;
+    for (int k = 0; k < 3; ++k) out[k] = r0 * G[k].x + r1 * G[k].y;
+}
+
+// The bending terms w K_k (p(q) - q) of a hinge for its four vertices, from
+// their positions xs[4], the hinge weights K[4], the rest curvature's length
+// and the weight w: p keeps the rest length along the current curvature
+// vector q = sum K_k x_k. Without a branch, as project_strain_regular.
+TC_HD TC_INLINE void bending_terms(const vec3 xs[4], const float K[4], float rest, float w, vec3 out[4]) {
+    const vec3 qv = xs[0] * K[0] + xs[1] * K[1] + xs[2] * K[2] + xs[3] * K[3];
+    const float l = length(qv);
+    const bool bent = l > 1e-12f;
+    const float scale = rest / (bent ? l : 1.0f);
+    const vec3 p = select(bent, qv * scale, qv);
+    const vec3 h = p - qv;
+    // written out, not a loop: an inner loop keeps the caller's loop over
+    // hinges from vectorising
+    out[0] = h * (w * K[0]);
+    out[1] = h * (w * K[1]);
+    out[2] = h * (w * K[2]);
+    out[3] = h * (w * K[3]);
 }
 
 TC_HD TC_INLINE float cotangent(vec3 a, vec3 b) {

@@ -154,34 +154,33 @@ TC_HD TC_INLINE void substep_begin(const SubstepView& q, uint32_t i) {
     q.buf[1][i] = si;
 }
 
-// Force terms of face id (id < F: stretch) or edge id - F (bending), each
-// written where its vertex will gather it.
-TC_HD TC_INLINE void element_terms(const SubstepView& q, const vec3* xc, uint32_t id) {
-    if (id < q.F) {
-        const uint32_t f = id;
-        const uint32_t* faces = q.faces;
-        vec2 G[3];
-        triangle_gradients(q.dinv + 4 * f, G);
-        const vec3 xs[3] = {xc[faces[3 * f]], xc[faces[3 * f + 1]], xc[faces[3 * f + 2]]};
-        vec3 c0, c1, p0, p1;
-        deformation(xs, G, c0, c1);
-        project_strain(c0, c1, q.p.strain_min, q.p.strain_max, p0, p1);
-        const vec3 r0 = (p0 - c0) * q.fw[f], r1 = (p1 - c1) * q.fw[f];
-        for (uint32_t k = 0; k < 3; ++k) q.cforce[q.cslot[3 * f + k]] = r0 * G[k].x + r1 * G[k].y;
-        return;
-    }
-    const uint32_t e = id - q.F;
+// Stretch terms of face f, each written where its vertex will gather it.
+TC_HD TC_INLINE void face_terms(const SubstepView& q, const vec3* xc, uint32_t f) {
+    const uint32_t* faces = q.faces;
+    const vec3 xs[3] = {xc[faces[3 * f]], xc[faces[3 * f + 1]], xc[faces[3 * f + 2]]};
+    vec3 out[3];
+    stretch_terms(xs, q.dinv + 4 * f, q.fw[f], q.p.strain_min, q.p.strain_max, out);
+    for (uint32_t k = 0; k < 3; ++k) q.cforce[q.cslot[3 * f + k]] = out[k];
+}
+
+// Bending terms of edge e, each written where its vertex will gather it.
+TC_HD TC_INLINE void hinge_terms(const SubstepView& q, const vec3* xc, uint32_t e) {
     if (q.hw[e] == 0.0f) return;  // a boundary edge: no terms
-    const float* hk = q.hk + 4 * e;
-    const vec3 qv = xc[q.edges[2 * e]] * hk[0] + xc[q.edges[2 * e + 1]] * hk[1] + xc[q.hopp[2 * e]] * hk[2] +
-                    xc[q.hopp[2 * e + 1]] * hk[3];
-    const float l = length(qv);
-    // keep the rest curvature's length, along the current direction
-    const vec3 h = (l > 1e-12f ? qv * (q.hrest[e] / l) : qv) - qv;
+    const vec3 xs[4] = {xc[q.edges[2 * e]], xc[q.edges[2 * e + 1]], xc[q.hopp[2 * e]], xc[q.hopp[2 * e + 1]]};
+    vec3 out[4];
+    bending_terms(xs, q.hk + 4 * e, q.hrest[e], q.hw[e], out);
     for (uint32_t k = 0; k < 4; ++k) {
         const uint32_t slot = q.hslot[4 * e + k];
-        if (slot != kNone) q.hforce[slot] = h * (q.hw[e] * hk[k]);
+        if (slot != kNone) q.hforce[slot] = out[k];
     }
+}
+
+// The element phase's item id: face id (id < F), else edge id - F.
+TC_HD TC_INLINE void element_terms(const SubstepView& q, const vec3* xc, uint32_t id) {
+    if (id < q.F)
+        face_terms(q, xc, id);
+    else
+        hinge_terms(q, xc, id - q.F);
 }
 
 // Per vertex: gather its terms, Jacobi update, Chebyshev blend, colliders.
