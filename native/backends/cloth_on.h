@@ -243,7 +243,7 @@ public:
     void tear(float dt, StepUndo& undo) {
         const float step = edge_;
         const float cap = step * float(sp_.tear_per_step);
-        tear_budget_ = fminf(tear_budget_ + sp_.tear_speed * dt, cap);
+        tear_budget_ = minf(tear_budget_ + sp_.tear_speed * dt, cap);
         for (uint32_t i = 0; i < sp_.tear_per_step && tear_budget_ >= step; ++i) {
             Knife knife;
             int from = -1;

@@ -30,8 +30,8 @@ inline vec3 choose_anchor(const std::vector<vec3>& p) {
     if (p.empty()) return vec3{0, 0, 0};
     vec3 lo = p[0], hi = p[0];
     for (const vec3& q : p) {
-        lo = vec3{fminf(lo.x, q.x), fminf(lo.y, q.y), fminf(lo.z, q.z)};
-        hi = vec3{fmaxf(hi.x, q.x), fmaxf(hi.y, q.y), fmaxf(hi.z, q.z)};
+        lo = vec3{minf(lo.x, q.x), minf(lo.y, q.y), minf(lo.z, q.z)};
+        hi = vec3{maxf(hi.x, q.x), maxf(hi.y, q.y), maxf(hi.z, q.z)};
     }
     auto axis = [](float a, float b) {
         const double c = 0.5 * (double(a) + double(b));
@@ -84,8 +84,8 @@ inline float bounds_diagonal(const std::vector<vec3>& p) {
     if (p.empty()) return 0.0f;
     vec3 lo = p[0], hi = p[0];
     for (const vec3& q : p) {
-        lo = vec3{fminf(lo.x, q.x), fminf(lo.y, q.y), fminf(lo.z, q.z)};
-        hi = vec3{fmaxf(hi.x, q.x), fmaxf(hi.y, q.y), fmaxf(hi.z, q.z)};
+        lo = vec3{minf(lo.x, q.x), minf(lo.y, q.y), minf(lo.z, q.z)};
+        hi = vec3{maxf(hi.x, q.x), maxf(hi.y, q.y), maxf(hi.z, q.z)};
     }
     return length(hi - lo);
 }

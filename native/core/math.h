@@ -8,6 +8,14 @@
 
 namespace tc {
 
+// fmaxf and fminf as the library uses them: a NaN argument gives the other
+// one. Written out because without -ffinite-math-only the host compiler
+// calls libm for fmaxf (a call a use, in loops of the cut and the
+// constraints' build); the same expression on both backends keeps them
+// bit for bit alike (even in the sign of a zero).
+TC_HD TC_INLINE float maxf(float a, float b) { return (a > b || b != b) ? a : b; }
+TC_HD TC_INLINE float minf(float a, float b) { return (a < b || b != b) ? a : b; }
+
 struct vec2 {
     float x, y;
 };
@@ -45,7 +53,7 @@ TC_HD TC_INLINE float length(vec3 a) { return sqrtf(dot(a, a)); }
 TC_HD TC_INLINE float smallest_angle_sin2(vec3 p, vec3 q, vec3 r) {
     const vec3 n = cross(q - p, r - p);
     const float lpq = dot(q - p, q - p), lqr = dot(r - q, r - q), lrp = dot(p - r, p - r);
-    const float m = fmaxf(lpq * lqr, fmaxf(lqr * lrp, lrp * lpq));
+    const float m = maxf(lpq * lqr, maxf(lqr * lrp, lrp * lpq));
     return m > 0.0f ? dot(n, n) / m : 0.0f;
 }
 TC_HD TC_INLINE vec3 lerp(vec3 a, vec3 b, float t) { return a + (b - a) * t; }

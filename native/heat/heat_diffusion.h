@@ -53,7 +53,7 @@ TC_HD TC_INLINE float half_cot(vec3 apex, vec3 p, vec3 q) {
     const float s = length(cross(a, b));
     const float c = dot(a, b);
     // capped: a sliver's cotangent must not overflow the sums
-    return s > 0.0f ? fminf(fmaxf(0.5f * c / s, 0.0f), 1e6f) : 0.0f;
+    return s > 0.0f ? minf(maxf(0.5f * c / s, 0.0f), 1e6f) : 0.0f;
 }
 
 template <class Ex>

@@ -19,8 +19,8 @@ void heat_shrink(Ex& ex, ClothState& st, const SolverParams& p) {
     const float* T = st.temperature.data();
     float* S = st.shrink.data();
     ex.for_each(st.vertex_count, [=] TC_HD(uint32_t v) {
-        const float u = fminf(fmaxf((T[v] - t0) / span, 0.0f), 1.0f);
-        S[v] = fminf(S[v], 1.0f - smax * u);
+        const float u = minf(maxf((T[v] - t0) / span, 0.0f), 1.0f);
+        S[v] = minf(S[v], 1.0f - smax * u);
     });
 }
 

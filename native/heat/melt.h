@@ -27,14 +27,14 @@ namespace tc {
 // left at the melt temperature (and rounding around it) never melts again
 // until heat really rises there.
 TC_HD TC_INLINE float melt_isoline(float melt_temperature) {
-    return melt_temperature + 1e-4f * fmaxf(1.0f, fabsf(melt_temperature));
+    return melt_temperature + 1e-4f * maxf(1.0f, fabsf(melt_temperature));
 }
 
 // Where edge a-b crosses the isoline: status (kEdge*) and t from a.
 TC_HD TC_INLINE uint32_t isoline_crossing(float ta, float tb, float tm, float snap, float& t) {
     t = 0.0f;
     if ((ta > tm) == (tb > tm)) return kEdgeUncut;
-    t = fminf(fmaxf((tm - ta) / (tb - ta), 0.0f), 1.0f);
+    t = minf(maxf((tm - ta) / (tb - ta), 0.0f), 1.0f);
     return t < snap ? kEdgeSnapLo : (t > 1.0f - snap ? kEdgeSnapHi : kEdgeCutPoint);
 }
 
@@ -49,7 +49,7 @@ template <class Ex>
 ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutParams& cp) {
     Memory& mem = ex.memory();
     const uint32_t F = st.face_count, E = st.topo.edge_count;
-    const float tm = melt_isoline(sp.melt_temperature), rim = sp.melt_temperature, snap = fmaxf(cp.snap, kMeltSnap);
+    const float tm = melt_isoline(sp.melt_temperature), rim = sp.melt_temperature, snap = maxf(cp.snap, kMeltSnap);
     const float margin = cp.face_margin_used();
 
     Array<uint32_t> edge_status(mem, E), edge_bits(mem, E), code(mem, size_t(F) + 1);
@@ -81,7 +81,7 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
     // a hair above it would otherwise make the isoline between it and its
     // neighbours (all within a hair of it) cross their edges anywhere.
     float* oT = out.temperature.data();
-    ex.for_each(out.vertex_count, [=] TC_HD(uint32_t v) { oT[v] = fminf(oT[v], rim); });
+    ex.for_each(out.vertex_count, [=] TC_HD(uint32_t v) { oT[v] = minf(oT[v], rim); });
     out.topo = build_topology(ex, out.vertex_count, out.faces.data(), out.face_count, false);
     out.con = build_constraints(ex, out, sp);
     return out;

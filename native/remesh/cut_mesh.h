@@ -128,7 +128,7 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     c.face_bary = Array<float>(mem, 3 * size_t(F));
     const KnifeView view{k.a, k.b, knife.size(), knife.start_vertex, knife.end_vertex};
     const vec3* pos = rest_space ? st.rest.data() : st.x.data();
-    edge_crossings(ex, E, st.topo.edges.data(), pos, view, fmaxf(snap, kSlideSnap), c.edge_status.data(),
+    edge_crossings(ex, E, st.topo.edges.data(), pos, view, maxf(snap, kSlideSnap), c.edge_status.data(),
                    c.edge_t.data());
     snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, slide);
     pos = rest_space ? c.snapped.rest.data() : c.snapped.x.data();

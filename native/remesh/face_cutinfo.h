@@ -39,7 +39,7 @@ TC_HD TC_INLINE bool knife_enters_corner(const vec3 P[3], uint32_t m, vec3 kn, v
     const vec3 nf = cross(e1, e2);
     vec3 d = cross(kn, nf);
     if (dot(d, way) < 0.0f) d = d * -1.0f;
-    const float tol = 1e-4f * length(d) * fmaxf(length(e1), length(e2)) * length(nf);
+    const float tol = 1e-4f * length(d) * maxf(length(e1), length(e2)) * length(nf);
     return dot(cross(e1, d), nf) >= -tol && dot(cross(d, e2), nf) >= -tol && dot(d, d) > 0.0f;
 }
 
@@ -120,7 +120,7 @@ TC_HD TC_INLINE KnifeInFace knife_in_face(const vec3 P[3], const SegmentsView& s
         float t, u, v;
         if (segment_triangle(segs.p[i], segs.q[i], P[0], P[1], P[2], t, u, v)) {
             const bool tip_line = i == segs.start_line || i == segs.end_line;
-            if (tip_line && fmaxf(1.0f - u - v, fmaxf(u, v)) > 1.0f - kTipOnCorner) continue;
+            if (tip_line && maxf(1.0f - u - v, maxf(u, v)) > 1.0f - kTipOnCorner) continue;
             k.ib[0] += 1.0f - u - v;
             k.ib[1] += u;
             k.ib[2] += v;
@@ -145,8 +145,8 @@ TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const
     float lo = 0.0f, hi = 1.0f;
     for (int i = 0; i < 3; ++i) {
         const float d = k.ib[i] - fp.pb[i], need = margin - fp.pb[i];
-        if (d > 0.0f) lo = fmaxf(lo, need / d);
-        else if (d < 0.0f) hi = fminf(hi, need / d);
+        if (d > 0.0f) lo = maxf(lo, need / d);
+        else if (d < 0.0f) hi = minf(hi, need / d);
         else if (need > 0.0f) hi = -1.0f;
     }
     // (at the end of a knife that goes on from a crack tip at its other end,
@@ -180,7 +180,7 @@ TC_HD TC_INLINE void face_cutpoint(const FacePorts& fp, const KnifeInFace& k, fl
     }
     float c[3], s = 0.0f;
     for (int i = 0; i < 3; ++i) {
-        c[i] = fmaxf(fb[i] - margin, 0.0f);
+        c[i] = maxf(fb[i] - margin, 0.0f);
         s += c[i];
     }
     for (int i = 0; i < 3; ++i) fb[i] = s > 0.0f ? margin + (1.0f - 3.0f * margin) * c[i] / s : 1.0f / 3.0f;
@@ -210,14 +210,14 @@ TC_HD TC_INLINE bool turn_near_a_port(const FacePorts& fp, const KnifeInFace& k)
     float longest2 = 0.0f, nearest2 = 1e30f;
     for (uint32_t m = 0; m < 3; ++m) {
         const vec3 side = fp.P[(m + 2) % 3] - fp.P[(m + 1) % 3];
-        longest2 = fmaxf(longest2, dot(side, side));
+        longest2 = maxf(longest2, dot(side, side));
         if ((fp.cps >> m) & 1u) {
             const vec3 d = turn - (fp.P[(m + 1) % 3] * fp.cp_t[m] + fp.P[(m + 2) % 3] * (1.0f - fp.cp_t[m]));
-            nearest2 = fminf(nearest2, dot(d, d));
+            nearest2 = minf(nearest2, dot(d, d));
         }
         if ((fp.nodes >> m) & 1u) {
             const vec3 d = turn - fp.P[m];
-            nearest2 = fminf(nearest2, dot(d, d));
+            nearest2 = minf(nearest2, dot(d, d));
         }
     }
     return nearest2 < kTurnNearPort * kTurnNearPort * longest2;

@@ -60,8 +60,8 @@ void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, 
             if (!(dot(n1, n2) >= 0.999f * length(n1) * length(n2))) return;
             const vec3 m1 = cross(X[d] - X[a], X[c] - X[a]), m2 = cross(X[b] - X[d], X[c] - X[d]);
             if (!(dot(m1, n1) > 0.0f && dot(m2, n1) > 0.0f)) return;
-            const float before = fminf(smallest_angle_sin2(X[a], X[b], X[c]), smallest_angle_sin2(X[b], X[a], X[d]));
-            const float after = fminf(smallest_angle_sin2(X[a], X[d], X[c]), smallest_angle_sin2(X[d], X[b], X[c]));
+            const float before = minf(smallest_angle_sin2(X[a], X[b], X[c]), smallest_angle_sin2(X[b], X[a], X[d]));
+            const float after = minf(smallest_angle_sin2(X[a], X[d], X[c]), smallest_angle_sin2(X[d], X[b], X[c]));
             if (!(after > before * 1.0001f) || !(after > 1e-6f)) return;  // never to a degenerate face
             // c and d must not be joined already (the flip would double that edge)
             for (uint32_t i = off[c]; i < off[c + 1]; ++i) {

@@ -180,7 +180,7 @@ bool knife_lines_parallel(const Knife& k) {
     // halves, and their components compared one by one: a blade near FLT_MAX
     // must not overflow on the way
     const vec3 h0 = k.b[0] * 0.5f - k.a[0] * 0.5f;
-    const float tol = 1e-5f * fmaxf(fabsf(h0.x), fmaxf(fabsf(h0.y), fabsf(h0.z)));
+    const float tol = 1e-5f * maxf(fabsf(h0.x), maxf(fabsf(h0.y), fabsf(h0.z)));
     for (uint32_t j = 1; j < k.size(); ++j) {
         const vec3 e = (k.b[j] * 0.5f - k.a[j] * 0.5f) - h0;
         if (!(fabsf(e.x) <= tol && fabsf(e.y) <= tol && fabsf(e.z) <= tol)) return false;  // the same blade, to rounding

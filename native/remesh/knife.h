@@ -37,7 +37,7 @@ Knife knife_from_blade(const vec3* points, uint32_t count, vec3 blade);
 // Points equal within 1e-6 of their size: a host that passes the last point
 // of one stroke as the first of the next gets the same floats back.
 inline bool same_point(vec3 p, vec3 q) {
-    const float tol = 1e-6f * fmaxf(1.0f, fmaxf(fabsf(p.x), fmaxf(fabsf(p.y), fabsf(p.z))));
+    const float tol = 1e-6f * maxf(1.0f, maxf(fabsf(p.x), maxf(fabsf(p.y), fabsf(p.z))));
     return fabsf(p.x - q.x) <= tol && fabsf(p.y - q.y) <= tol && fabsf(p.z - q.z) <= tol;
 }
 

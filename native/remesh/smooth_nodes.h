@@ -75,7 +75,7 @@ TC_HD TC_INLINE void try_smooth_point(const SmoothView& q, uint32_t v, const flo
         const vec3 n0 = cross(X[a] - P, X[b] - P), n1 = cross(X[a] - Q, X[b] - Q);
         const vec3 m0 = cross(x[a] - x[v], x[b] - x[v]), m1 = cross(x[a] - pq, x[b] - pq);
         if (!(dot(n0, n1) > 0.0f) || !(dot(m0, m1) > 0.0f)) return;
-        s1 = fminf(s1, smallest_angle_sin2(Q, X[a], X[b]));
+        s1 = minf(s1, smallest_angle_sin2(Q, X[a], X[b]));
     }
     if (!(s1 > m.best)) return;
     m.best = s1;
@@ -150,7 +150,7 @@ TC_HD TC_INLINE void plan_smooth_move(const SmoothView& q, uint32_t v) {
     for (uint32_t i = q.off[v]; i < q.off[v + 1]; ++i) {
         const uint32_t f = q.corners[i] / 3, k = q.corners[i] % 3;
         const uint32_t a = q.faces[3 * f + (k + 1) % 3], b = q.faces[3 * f + (k + 2) % 3];
-        s0 = fminf(s0, smallest_angle_sin2(P, q.X[a], q.X[b]));
+        s0 = minf(s0, smallest_angle_sin2(P, q.X[a], q.X[b]));
         mean = mean + q.X[a] + q.X[b];
         for (uint32_t t = 1; t <= 2; ++t) {
             const uint32_t e = q.face_edges[3 * f + (k + t) % 3];

@@ -31,7 +31,7 @@ namespace tc {
 constexpr float kSlideSnap = 0.3f;
 TC_HD TC_INLINE float slide_keeps(float old_sin2) {
     const float sin2_15 = 0.067f;
-    return fmaxf(0.25f * old_sin2, fminf(old_sin2, sin2_15));
+    return maxf(0.25f * old_sin2, minf(old_sin2, sin2_15));
 }
 
 

@@ -113,7 +113,7 @@ void build_masses_and_diagonal(Ex& ex, const ClothState& s, const SolverParams& 
             float dk = 0.0f;
             for (uint32_t j = 0; j < 3; ++j) {
                 const float a = G[k].x * G[j].x + G[k].y * G[j].y;
-                dk += (j == k) ? a : fmaxf(a, 0.0f);
+                dk += (j == k) ? a : maxf(a, 0.0f);
             }
             d += fw[f] * dk;
             for (uint32_t j = 0; j < 3; ++j) {
@@ -121,7 +121,7 @@ void build_masses_and_diagonal(Ex& ex, const ClothState& s, const SolverParams& 
                 if (!hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) || hw[e] == 0.0f) continue;
                 const float kk = hk[4 * e + slot];
                 float dh = 0.0f;
-                for (uint32_t i = 0; i < 4; ++i) dh += (i == slot) ? kk * kk : fmaxf(kk * hk[4 * e + i], 0.0f);
+                for (uint32_t i = 0; i < 4; ++i) dh += (i == slot) ? kk * kk : maxf(kk * hk[4 * e + i], 0.0f);
                 d += hw[e] * dh;
             }
         }

@@ -194,7 +194,7 @@ TC_HD TC_INLINE void bending_terms(const vec3 xs[4], const float K[4], float res
 TC_HD TC_INLINE float cotangent(vec3 a, vec3 b) {
     const float s = length(cross(a, b));
     const float c = dot(a, b);
-    const float cot = c / fmaxf(s, 1e-20f);
+    const float cot = c / maxf(s, 1e-20f);
     return clampf(cot, -1e3f, 1e3f);
 }
 

@@ -145,7 +145,7 @@ TC_HD TC_INLINE void substep_begin(const SubstepView& q, uint32_t i) {
         si = q.target[i];
     } else {
         vec3 acc = p.gravity;
-        const float m = fmaxf(q.mass[i], p.pull_mass_floor);
+        const float m = maxf(q.mass[i], p.pull_mass_floor);
         if (m > 0.0f) acc += q.force[i] * (1.0f / m);
         si = collide(q.x[i] + q.v[i] * q.dt + acc * (q.dt * q.dt), p, q.col);
     }

@@ -239,7 +239,7 @@ TearFace read_tear_face(Ex& ex, const ClothState& st, const uint32_t* face) {
 // else a slit of step through the centre.
 inline Knife new_crack_knife(const TearFace& h, float step) {
     const vec3 n = cross(h.corner[1] - h.corner[0], h.corner[2] - h.corner[0]);
-    const vec3 blade = n * (step / fmaxf(length(n), 1e-30f));
+    const vec3 blade = n * (step / maxf(length(n), 1e-30f));
     int from = -1;
     float nearest = 1e30f;
     for (int i = 0; i < 3; ++i) {

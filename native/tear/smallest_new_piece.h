@@ -32,7 +32,7 @@ uint32_t smallest_new_piece(Ex& ex, const ClothState& st, uint32_t first_new_ver
     const float* area = st.con.face_area.data();
     const float scale = 256.0f / unit_area;
     ex.for_each(F, [=] TC_HD(uint32_t f) {
-        const float a = fminf(area[f] * scale, 16777216.0f);  // no overflow below 256 faces of 2^16 units
+        const float a = minf(area[f] * scale, 16777216.0f);  // no overflow below 256 faces of 2^16 units
         atomic_add(&c[id[faces[3 * f]]], a > 0.0f ? uint32_t(a + 0.5f) : 0u);
     });
     ex.for_each(F, [=] TC_HD(uint32_t f) {
