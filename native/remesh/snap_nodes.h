@@ -265,4 +265,34 @@ void keep_off_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, ui
     });
 }
 
+// A node the cut bends through (a crossing snapped to it, the node not slid:
+// held in the face the knife ends or turns in, pinned, or vetoed) takes the
+// crossings of its other edges that lie within kSlideSnap of it too: the
+// knife passes a hair from the node, and a CutPoint at a tenth of the edge
+// beside the bent path made a boundary edge that short and a sliver beside it
+// (the knife ending past a held node: 5.9 degrees on a grid in 7 strokes).
+// Crossings only ever join a node the path already goes through, so the
+// boundary strays from the knife no farther than that node.
+template <class Ex>
+void snap_beside_bent_nodes(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param) {
+    const uint32_t V = st.vertex_count, E = st.topo.edge_count;
+    Array<uint32_t> bent(ex.memory(), V);
+    uint32_t* b = bent.data();
+    const uint32_t* edges = st.topo.edges.data();
+    ex.for_each(V, [=] TC_HD(uint32_t v) { b[v] = 0; });
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        // the same value from every writer
+        if (status[e] == kEdgeSnapLo && !moved[edges[2 * e]]) b[edges[2 * e]] = 1;
+        if (status[e] == kEdgeSnapHi && !moved[edges[2 * e + 1]]) b[edges[2 * e + 1]] = 1;
+    });
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        if (status[e] != kEdgeCutPoint) return;
+        const float t = param[e];
+        const bool lo = b[edges[2 * e]] && t < kSlideSnap, hi = b[edges[2 * e + 1]] && t > 1.0f - kSlideSnap;
+        if (lo && hi) status[e] = t <= 0.5f ? kEdgeSnapLo : kEdgeSnapHi;
+        else if (lo) status[e] = kEdgeSnapLo;
+        else if (hi) status[e] = kEdgeSnapHi;
+    });
+}
+
 }  // namespace tc
