@@ -2,8 +2,9 @@
 // of any face (in the rest shape, measured here in double precision) after a
 // straight cut, a path cut in strokes, a wave cut in random strokes and six
 // crossing cuts, on the scene meshes and a jittered grid. The floors are the
-// figures docs/cutting.md states (the 10 degree aim is met for whole cuts and
-// for most stroke counts, not yet for every stroke split: see there).
+// figures docs/cutting.md states (the 10 degree aim is met for whole cuts, for
+// straight paths in strokes and for crossings, not yet for every turn of a
+// polyline knife cut in strokes: see there).
 #include <cstdio>
 
 #include "remesh_support.h"
@@ -117,7 +118,7 @@ TEST(CutQuality, AStraightPathInStrokesKeepsItsFloor) {
     const std::vector<vec3> path = {{-0.1f, 0.55f, 0}, {1.1f, 0.55f, 0}};
     for (const Mesh& x : quality_meshes())
         for (uint32_t n : {7u, 30u})
-            EXPECT_GE(cut_strokes(x.m, split_path(path, n), 2, x.name + ", " + std::to_string(n) + " strokes"), 5.5)
+            EXPECT_GE(cut_strokes(x.m, split_path(path, n), 2, x.name + ", " + std::to_string(n) + " strokes"), 10.0)
                 << x.name;
 }
 
