@@ -57,9 +57,6 @@ TC_HD TC_INLINE float smallest_angle_sin2(vec3 p, vec3 q, vec3 r) {
     return m > 0.0f ? dot(n, n) / m : 0.0f;
 }
 TC_HD TC_INLINE vec3 lerp(vec3 a, vec3 b, float t) { return a + (b - a) * t; }
-// c ? a : b, component by component: a select, not a branch, so that loops
-// over it vectorise (a conditional of whole structs does not).
-TC_HD TC_INLINE vec3 select(bool c, vec3 a, vec3 b) { return {c ? a.x : b.x, c ? a.y : b.y, c ? a.z : b.z}; }
 
 TC_HD TC_INLINE vec2 operator+(vec2 a, vec2 b) { return {a.x + b.x, a.y + b.y}; }
 TC_HD TC_INLINE vec2 operator-(vec2 a, vec2 b) { return {a.x - b.x, a.y - b.y}; }

@@ -277,9 +277,9 @@ template <class Ex>
 void snap_beside_bent_nodes(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param) {
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
     Array<uint32_t> bent(ex.memory(), V);
+    bent.set_zero();
     uint32_t* b = bent.data();
     const uint32_t* edges = st.topo.edges.data();
-    ex.for_each(V, [=] TC_HD(uint32_t v) { b[v] = 0; });
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         // the same value from every writer
         if (status[e] == kEdgeSnapLo && !moved[edges[2 * e]]) b[edges[2 * e]] = 1;

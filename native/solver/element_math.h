@@ -124,14 +124,19 @@ TC_HD TC_INLINE bool project_strain_regular(vec3 c0, vec3 c1, float smin, float 
     // s2 from |c0 x c1| = s1 s2 rather than sqrt(half_tr - disc), which
     // cancels when the triangle is nearly collapsed, and the noise would pass
     // for a singular value
+    // every division is made whatever the branch, by a divisor that cannot
+    // be 0 (s1_or_1, s2_or_1, disc_or_1), and its result then selected
     const bool open = s1 > 1e-12f;
-    const float s2 = open ? length(cross(c0, c1)) / (open ? s1 : 1.0f) : 0.0f;
+    const float s1_or_1 = open ? s1 : 1.0f;
+    const float s2 = open ? length(cross(c0, c1)) / s1_or_1 : 0.0f;
     const bool regular = s2 > 1e-2f * s1;
-    const float k1 = clampf(s1, smin, smax) / (open ? s1 : 1.0f);
-    const float k2 = clampf(s2, smin, smax) / (regular ? s2 : 1.0f);
+    const float k1 = clampf(s1, smin, smax) / s1_or_1;
+    const float s2_or_1 = regular ? s2 : 1.0f;
+    const float k2 = clampf(s2, smin, smax) / s2_or_1;
     // v1 v1^T; with s1 = s2 any unit v1 will do, and k1 = k2 there
     const bool distinct = disc > 1e-20f;
-    const float inv = 0.5f / (distinct ? disc : 1.0f);
+    const float disc_or_1 = distinct ? disc : 1.0f;
+    const float inv = 0.5f / disc_or_1;
     const float dk = k1 - k2;
     const float m00 = k2 + dk * (distinct ? (hd + disc) * inv : 1.0f);
     const float m01 = dk * (distinct ? b * inv : 0.0f);
@@ -145,50 +150,51 @@ TC_HD TC_INLINE void project_strain(vec3 c0, vec3 c1, float smin, float smax, ve
     if (!project_strain_regular(c0, c1, smin, smax, p0, p1)) project_strain_thin(c0, c1, smin, smax, p0, p1);
 }
 
-// The stretch terms w (P(F) - F) G_k of a face for its three corners, from
-// its corner positions xs[3], rest frame dinv[4] and weight w. False (and
-// garbage out) where F is thin: then stretch_terms gives them.
+// The deformation F = [c0 c1] of a face from its corner positions xs[3] and
+// rest frame dinv[4], with the gradient rows G[3] it was built from.
+TC_HD TC_INLINE void face_deformation(const vec3 xs[3], const float dinv[4], vec2 G[3], vec3& c0, vec3& c1) {
+    triangle_gradients(dinv, G);
+    deformation(xs, G, c0, c1);
+}
+
+// The stretch terms w (P - F) G_k of a face's three corners, P = [p0 p1].
+TC_HD TC_INLINE void corner_terms(const vec2 G[3], vec3 c0, vec3 c1, vec3 p0, vec3 p1, float w, vec3 out[3]) {
+    const vec3 r0 = (p0 - c0) * w, r1 = (p1 - c1) * w;
+    for (int k = 0; k < 3; ++k) out[k] = r0 * G[k].x + r1 * G[k].y;
+}
+
+// The stretch terms of a face for its three corners, from its corner
+// positions xs[3], rest frame dinv[4] and weight w. The _regular form has no
+// branch and answers false (garbage out) where F is thin; stretch_terms gives
+// the same terms wherever that one answers true.
 TC_HD TC_INLINE bool stretch_terms_regular(const vec3 xs[3], const float dinv[4], float w, float smin, float smax,
                                            vec3 out[3]) {
     vec2 G[3];
-    triangle_gradients(dinv, G);
     vec3 c0, c1, p0, p1;
-    deformation(xs, G, c0, c1);
+    face_deformation(xs, dinv, G, c0, c1);
     const bool regular = project_strain_regular(c0, c1, smin, smax, p0, p1);
-    const vec3 r0 = (p0 - c0) * w, r1 = (p1 - c1) * w;
-    for (int k = 0; k < 3; ++k) out[k] = r0 * G[k].x + r1 * G[k].y;
+    corner_terms(G, c0, c1, p0, p1, w, out);
     return regular;
 }
 
 TC_HD TC_INLINE void stretch_terms(const vec3 xs[3], const float dinv[4], float w, float smin, float smax,
                                    vec3 out[3]) {
-    if (stretch_terms_regular(xs, dinv, w, smin, smax, out)) return;
     vec2 G[3];
-    triangle_gradients(dinv, G);
     vec3 c0, c1, p0, p1;
-    deformation(xs, G, c0, c1);
-    project_strain_thin(c0, c1, smin, smax, p0, p1);
-    const vec3 r0 = (p0 - c0) * w, r1 = (p1 - c1) * w;
-    for (int k = 0; k < 3; ++k) out[k] = r0 * G[k].x + r1 * G[k].y;
+    face_deformation(xs, dinv, G, c0, c1);
+    project_strain(c0, c1, smin, smax, p0, p1);
+    corner_terms(G, c0, c1, p0, p1, w, out);
 }
 
 // The bending terms w K_k (p(q) - q) of a hinge for its four vertices, from
 // their positions xs[4], the hinge weights K[4], the rest curvature's length
 // and the weight w: p keeps the rest length along the current curvature
-// vector q = sum K_k x_k. Without a branch, as project_strain_regular.
+// vector q = sum K_k x_k.
 TC_HD TC_INLINE void bending_terms(const vec3 xs[4], const float K[4], float rest, float w, vec3 out[4]) {
     const vec3 qv = xs[0] * K[0] + xs[1] * K[1] + xs[2] * K[2] + xs[3] * K[3];
     const float l = length(qv);
-    const bool bent = l > 1e-12f;
-    const float scale = rest / (bent ? l : 1.0f);
-    const vec3 p = select(bent, qv * scale, qv);
-    const vec3 h = p - qv;
-    // written out, not a loop: an inner loop keeps the caller's loop over
-    // hinges from vectorising
-    out[0] = h * (w * K[0]);
-    out[1] = h * (w * K[1]);
-    out[2] = h * (w * K[2]);
-    out[3] = h * (w * K[3]);
+    const vec3 h = (l > 1e-12f ? qv * (rest / l) : qv) - qv;
+    for (int k = 0; k < 4; ++k) out[k] = h * (w * K[k]);
 }
 
 TC_HD TC_INLINE float cotangent(vec3 a, vec3 b) {
