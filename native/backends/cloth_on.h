@@ -25,6 +25,7 @@
 #include "solver/vertex_normals.h"
 #include "tear/find_tear.h"
 #include "tear/smallest_new_piece.h"
+#include "tear/tear_end.h"
 #include "topology/build_topology.h"
 #include "topology/connected_pieces.h"
 #include "topology/new_pieces.h"
@@ -252,6 +253,7 @@ public:
                 !find_new_tear(ex_, st_, sp_.tear_strain, fresh_limit_, held, step, knife))
                 break;
             if (from < 0 && same_point(knife.given.front(), refused_start_)) break;  // refused before
+            if (knife.start_vertex != kNone) fit_tear_end(knife);
             const uint32_t pair = tips_.free_pair();
             CutResult r;
             try {
@@ -263,7 +265,7 @@ public:
             if (from >= 0) tips_.consume(from);  // run on, or stuck: either way this tip is done
             if (r.faces_cut == 0) continue;
             // no crumbs and no face creation would refuse: such a tear is not made
-            if (r.degenerate || smallest_new_piece(ex_, r.state, st_.vertex_count, face_area_) < kMinTornPieceFaces * 256u) {
+            if (r.degenerate || smallest_new_piece(ex_, r.state, r.touched.data(), face_area_) < kMinTornPieceFaces * 256u) {
                 if (from < 0) refused_start_ = knife.given.front();
                 continue;
             }
@@ -275,6 +277,17 @@ public:
             ++tears_;
             tethers_cut(kept_ids);
         }
+    }
+    // A crack from a vertex ends where tear_end says, about a step on.
+    void fit_tear_end(Knife& knife) {
+        const vec3 start = knife.given.front(), ahead = knife.given.back() - start;
+        const vec3 blade = (knife.b[0] - knife.a[0]) * 0.5f;
+        const float step = length(ahead), bl = length(blade);
+        if (!(step > 0.0f) || !(bl > 0.0f)) return;
+        const vec3 pts[2] = {start, tear_end(ex_, st_, start, ahead * (1.0f / step), blade * (1.0f / bl), step)};
+        const uint32_t from = knife.start_vertex;
+        knife = knife_from_blade(pts, 2, blade);
+        knife.start_vertex = from;
     }
     // The crack tip loaded most past tear_strain, as a knife from its vertex
     // along its tear line; false if none is.

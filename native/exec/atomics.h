@@ -30,6 +30,17 @@ TC_HD TC_INLINE uint32_t atomic_min(uint32_t* p, uint32_t v) {
 #endif
 }
 
+TC_HD TC_INLINE uint32_t atomic_max(uint32_t* p, uint32_t v) {
+#if defined(__CUDA_ARCH__)
+    return atomicMax(p, v);
+#else
+    uint32_t cur = __atomic_load_n(p, __ATOMIC_RELAXED);
+    while (v > cur && !__atomic_compare_exchange_n(p, &cur, v, true, __ATOMIC_RELAXED, __ATOMIC_RELAXED)) {
+    }
+    return cur;
+#endif
+}
+
 TC_HD TC_INLINE uint32_t atomic_or(uint32_t* p, uint32_t v) {
 #if defined(__CUDA_ARCH__)
     return atomicOr(p, v);

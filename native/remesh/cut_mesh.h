@@ -33,6 +33,10 @@ struct CutResult {
     // of (near) zero rest area: the cut must not be made (state stays empty)
     bool degenerate = false;
     ClothState state;
+    // #V' flags of the vertices the cut made or opened (a new vertex, or the
+    // old id of a node that got copies): the pieces holding one are the
+    // pieces the cut touched
+    Array<uint32_t> touched;
 };
 
 // tips_out (optional, 2 entries in the backend's memory): written when the
@@ -176,6 +180,22 @@ void gather_new_vertices(Ex& ex, const RefinedMesh& rm, const WedgeMap& wm, cons
     });
 }
 
+// CutResult::touched from the wedges: every vertex past the old count, and
+// the old id each of them copies.
+template <class Ex>
+Array<uint32_t> touched_vertices(Ex& ex, uint32_t V, const WedgeMap& wm) {
+    const uint32_t NV = wm.vertex_count;
+    Array<uint32_t> touched(ex.memory(), NV);
+    touched.set_zero();
+    uint32_t* t = touched.data();
+    const uint32_t* source = wm.source.data();
+    ex.for_each(NV - V, [=] TC_HD(uint32_t i) {
+        t[V + i] = 1u;
+        if (source[V + i] < V) t[source[V + i]] = 1u;  // the same value from every writer
+    });
+    return touched;
+}
+
 template <class Ex>
 CutTimings cut_timings(Ex& ex, bool cut_something) {
     CutTimings tm;
@@ -221,6 +241,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     ClothState out;
     gather_new_vertices(ex, rm, wm, cp, out);
     const uint32_t NV = out.vertex_count;
+    res.touched = touched_vertices(ex, V, wm);
     out.faces = std::move(wm.faces);
     if (slide)
         flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, c.moved.data(), V,

@@ -223,6 +223,28 @@ TC_HD TC_INLINE bool turn_near_a_port(const FacePorts& fp, const KnifeInFace& k)
     return nearest2 < kTurnNearPort * kTurnNearPort * longest2;
 }
 
+// A knife that comes into a face through one of its corners and leaves
+// through that corner again (both crossings snapped to the node), turning
+// inside: cut, the face would get a slit from the node to a face CutPoint
+// beside it and a sliver either side of the slit. Where the turn lies within
+// this fraction of the face's longest side of the node, the face is not cut;
+// the boundary then leaves the knife there by at most that distance, as a
+// snapped crossing does (kSlideSnap).
+constexpr float kSpurNearNode = 0.3f;
+
+TC_HD TC_INLINE bool spur_near_its_node(const FacePorts& fp, const KnifeInFace& k) {
+    if (fp.count != 1 || fp.cps != 0u || k.inner == 0 || k.tips) return false;
+    const uint32_t m = bit_index3(fp.nodes);
+    const vec3 turn = (fp.P[0] * k.ib[0] + fp.P[1] * k.ib[1] + fp.P[2] * k.ib[2]) * (1.0f / float(k.inner));
+    float longest2 = 0.0f;
+    for (uint32_t j = 0; j < 3; ++j) {
+        const vec3 side = fp.P[(j + 2) % 3] - fp.P[(j + 1) % 3];
+        longest2 = maxf(longest2, dot(side, side));
+    }
+    const vec3 d = turn - fp.P[m];
+    return dot(d, d) < kSpurNearNode * kSpurNearNode * longest2;
+}
+
 template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
                   const uint32_t* status, const float* param, const vec3* pos, SegmentsView segs, float margin,
@@ -238,7 +260,8 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
             bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
             return;
         }
-        const bool straight = fp.count == 2 && k.inner == 1 && !k.tips && turn_near_a_port(fp, k);
+        const bool straight = (fp.count == 2 && k.inner == 1 && !k.tips && turn_near_a_port(fp, k)) ||
+                              spur_near_its_node(fp, k);
         if (fp.count >= 1 && ((k.inner > 0 && !straight) || fp.count >= 3)) {
             code |= 8u | (fp.nodes << 4);
             face_cutpoint(fp, k, margin, fb);

@@ -86,13 +86,13 @@ TC_HD TC_INLINE void try_smooth_point(const SmoothView& q, uint32_t v, const flo
     }
 }
 
-// An inner node: towards the middle of its neighbours, the whole way or half,
-// landing in the star face that holds the point.
-TC_HD TC_INLINE void try_inner_moves(const SmoothView& q, uint32_t v, vec3 mean, SmoothMove& m) {
+// An inner node: towards `goal`, the whole way, half or a quarter, landing in
+// the star face that holds the point.
+TC_HD TC_INLINE void try_inner_moves(const SmoothView& q, uint32_t v, vec3 goal, SmoothMove& m) {
     const vec3 P = q.X[v];
-    const float steps[2] = {1.0f, 0.5f};
+    const float steps[3] = {1.0f, 0.5f, 0.25f};
     for (float step : steps) {
-        const vec3 target = lerp(P, mean, step);
+        const vec3 target = lerp(P, goal, step);
         for (uint32_t i = q.off[v]; i < q.off[v + 1]; ++i) {
             const uint32_t f = q.corners[i] / 3, k = q.corners[i] % 3;
             const uint32_t id[3] = {v, q.faces[3 * f + (k + 1) % 3], q.faces[3 * f + (k + 2) % 3]};
@@ -108,6 +108,19 @@ TC_HD TC_INLINE void try_inner_moves(const SmoothView& q, uint32_t v, vec3 mean,
             break;
         }
     }
+}
+
+// Where v would make its face with the side a-b equilateral (on v's side of
+// it, in the face's plane): the goal that mends the star's worst face, where
+// the middle of the neighbours lies too near v to (a vertex the knife made a
+// hair away, the middle of the star on the other side).
+TC_HD TC_INLINE vec3 equilateral_apex(vec3 P, vec3 A, vec3 B) {
+    const vec3 ab = B - A, mid = (A + B) * 0.5f;
+    const vec3 n = cross(ab, P - A);
+    vec3 up = cross(n, ab);  // in the plane, towards P's side
+    const float L = length(up);
+    if (!(L > 0.0f)) return P;
+    return mid + up * (0.8660254f * length(ab) / L);
 }
 
 // A boundary node between boundary neighbours bn[0], bn[1]: along the
@@ -145,12 +158,16 @@ TC_HD TC_INLINE void plan_smooth_move(const SmoothView& q, uint32_t v) {
         return;
     const vec3 P = q.X[v];
     float s0 = 2.0f;
-    vec3 mean{0, 0, 0};
+    vec3 mean{0, 0, 0}, apex = P;
     uint32_t nb = 0, bn[2] = {kNone, kNone};
     for (uint32_t i = q.off[v]; i < q.off[v + 1]; ++i) {
         const uint32_t f = q.corners[i] / 3, k = q.corners[i] % 3;
         const uint32_t a = q.faces[3 * f + (k + 1) % 3], b = q.faces[3 * f + (k + 2) % 3];
-        s0 = minf(s0, smallest_angle_sin2(P, q.X[a], q.X[b]));
+        const float s = smallest_angle_sin2(P, q.X[a], q.X[b]);
+        if (s < s0) {
+            s0 = s;
+            apex = equilateral_apex(P, q.X[a], q.X[b]);
+        }
         mean = mean + q.X[a] + q.X[b];
         for (uint32_t t = 1; t <= 2; ++t) {
             const uint32_t e = q.face_edges[3 * f + (k + t) % 3];
@@ -165,8 +182,10 @@ TC_HD TC_INLINE void plan_smooth_move(const SmoothView& q, uint32_t v) {
     SmoothMove m;
     m.best = s0 * 1.0001f;
     m.id[0] = m.id[1] = m.id[2] = v;
-    if (nb == 0)
+    if (nb == 0) {
         try_inner_moves(q, v, mean, m);
+        try_inner_moves(q, v, apex, m);
+    }
     else if (nb == 2)
         try_boundary_moves(q, v, bn, mean, m);
     if (!m.found) return;

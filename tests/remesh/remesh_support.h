@@ -58,6 +58,22 @@ inline tc::HostMesh grid_mesh(uint32_t nu, uint32_t nv, float jitter = 0.0f, uns
     return m;
 }
 
+// The smallest angle of any face, in degrees, in double precision.
+inline double smallest_angle_deg(const std::vector<vec3>& rest, const std::vector<uint32_t>& faces) {
+    double worst = 180.0;
+    auto angle = [](vec3 p, vec3 q, vec3 r) {
+        const double ux = q.x - p.x, uy = q.y - p.y, uz = q.z - p.z, vx = r.x - p.x, vy = r.y - p.y, vz = r.z - p.z;
+        const double d = (ux * vx + uy * vy + uz * vz) /
+                         std::sqrt((ux * ux + uy * uy + uz * uz) * (vx * vx + vy * vy + vz * vz));
+        return std::acos(std::max(-1.0, std::min(1.0, d))) * 180.0 / 3.14159265358979;
+    };
+    for (size_t f = 0; f + 2 < faces.size(); f += 3) {
+        const vec3 a = rest[faces[f]], b = rest[faces[f + 1]], c = rest[faces[f + 2]];
+        worst = std::min({worst, angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+    }
+    return worst;
+}
+
 // Number of faces on each undirected edge (1 on a boundary).
 inline std::map<std::pair<uint32_t, uint32_t>, int> undirected_edges(const std::vector<uint32_t>& faces) {
     std::map<std::pair<uint32_t, uint32_t>, int> und;

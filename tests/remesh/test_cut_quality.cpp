@@ -1,10 +1,9 @@
 // test_cut_quality.cpp - the shape of the faces cuts make: the smallest angle
 // of any face (in the rest shape, measured here in double precision) after a
 // straight cut, a path cut in strokes, a wave cut in random strokes and six
-// crossing cuts, on the scene meshes and a jittered grid. The floors are the
-// figures docs/cutting.md states (the 10 degree aim is met for whole cuts, for
-// straight paths in strokes and for crossings, not yet for every turn of a
-// polyline knife cut in strokes: see there).
+// crossing cuts, on the scene meshes and a jittered grid, after every stroke.
+// The floors are the figures docs/cutting.md states: 12 degrees for a whole
+// straight cut, 10 for everything else (the meshes' own are 15 to 22).
 #include <cstdio>
 
 #include "remesh_support.h"
@@ -13,21 +12,6 @@
 using namespace tct;
 
 namespace {
-
-double smallest_angle_deg(const std::vector<vec3>& rest, const std::vector<uint32_t>& faces) {
-    double worst = 180.0;
-    auto angle = [](vec3 p, vec3 q, vec3 r) {
-        const double ux = q.x - p.x, uy = q.y - p.y, uz = q.z - p.z, vx = r.x - p.x, vy = r.y - p.y, vz = r.z - p.z;
-        const double d = (ux * vx + uy * vy + uz * vz) /
-                         std::sqrt((ux * ux + uy * uy + uz * uz) * (vx * vx + vy * vy + vz * vz));
-        return std::acos(std::max(-1.0, std::min(1.0, d))) * 180.0 / 3.14159265358979;
-    };
-    for (size_t f = 0; f + 2 < faces.size(); f += 3) {
-        const vec3 a = rest[faces[f]], b = rest[faces[f + 1]], c = rest[faces[f + 2]];
-        worst = std::min({worst, angle(a, b, c), angle(b, c, a), angle(c, a, b)});
-    }
-    return worst;
-}
 
 struct Mesh {
     std::string name;
@@ -89,7 +73,12 @@ double cut_strokes(const tc::HostMesh& m, const std::vector<std::vector<vec3>>& 
                    const std::string& where, double* off_path_edges = nullptr) {
     auto be = backend_under_test();
     auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
-    for (const auto& st : strokes) c->cut(tc::knife_from_blade(st.data(), uint32_t(st.size()), vec3{0, 0, 0.1f}), true);
+    double a = 180.0;  // the smallest angle after any stroke: a later one may mend what an earlier one made
+    for (const auto& st : strokes) {
+        c->cut(tc::knife_from_blade(st.data(), uint32_t(st.size()), vec3{0, 0, 0.1f}), true);
+        const tc::ClothSnapshot s = c->snapshot();
+        a = std::min(a, smallest_angle_deg(s.rest, s.faces));
+    }
     const tc::ClothSnapshot s = c->snapshot();
     if (off_path_edges) {
         std::vector<vec3> path;
@@ -100,7 +89,6 @@ double cut_strokes(const tc::HostMesh& m, const std::vector<std::vector<vec3>>& 
     }
     expect_valid_mesh(s, total_area(m.positions, m.faces), where);
     EXPECT_EQ(c->pieces(nullptr), expect_pieces) << where;
-    const double a = smallest_angle_deg(s.rest, s.faces);
     std::printf("%-44s smallest angle %5.2f (mesh's own %5.2f)\n", where.c_str(), a,
                 smallest_angle_deg(m.positions, m.faces));
     return a;
@@ -131,7 +119,7 @@ TEST(CutQuality, AWaveInRandomStrokesKeepsItsFloor) {
     std::mt19937 rng(7);
     for (const Mesh& x : quality_meshes()) {
         double off = 0;
-        EXPECT_GE(cut_strokes(x.m, split_path(path, 20, &rng), 2, x.name + ", wave in 20 strokes", &off), 4.5) << x.name;
+        EXPECT_GE(cut_strokes(x.m, split_path(path, 20, &rng), 2, x.name + ", wave in 20 strokes", &off), 10.0) << x.name;
         std::printf("  the boundary within %.3f mean edges of the knife\n", off);
         EXPECT_LE(off, 0.15) << x.name << ": the boundary strays from the knife";
     }
@@ -145,5 +133,5 @@ TEST(CutQuality, SixCrossingCutsKeepTheirFloor) {
         cuts.push_back({vec3{0.5f, 0.5f, 0} - d, vec3{0.5f, 0.5f, 0} + d});
     }
     for (const Mesh& x : quality_meshes())
-        EXPECT_GE(cut_strokes(x.m, cuts, 12, x.name + ", six crossing cuts"), 5.0) << x.name;
+        EXPECT_GE(cut_strokes(x.m, cuts, 12, x.name + ", six crossing cuts"), 10.0) << x.name;
 }

@@ -40,12 +40,21 @@ TEST(Tear, StripPulledApartTearsAcrossThePull) {
     }
     int frames = 0;
     uint32_t pieces = 1;
+    double angle = 180.0;  // the smallest after any tear
     for (; frames < 400 && pieces < 2; ++frames) {
         const float pull = 0.004f * float(frames + 1);  // the right edge moves out 4 mm a frame
         for (uint32_t r : right) c->pin(r, m.positions[r] + vec3{pull, 0, 0});
+        const uint32_t t0 = c->tears();
         c->step(1.0f / 60.0f);
         pieces = c->pieces(nullptr);
+        if (c->tears() != t0) {
+            const tc::ClothSnapshot s = c->snapshot();
+            angle = std::min(angle, smallest_angle_deg(s.rest, s.faces));
+        }
     }
+    std::printf("smallest angle after a tear %.2f (the mesh's own %.2f)\n", angle,
+                smallest_angle_deg(m.positions, m.faces));
+    EXPECT_GE(angle, 10.0);
     const tc::ClothSnapshot s = c->snapshot();
     expect_valid_mesh(s, area0, "tear");
     std::printf("torn in two after %d frames, %u tears, %zu faces\n", frames, c->tears(), s.faces.size() / 3);
@@ -109,15 +118,24 @@ TEST(Tear, APointPullTearsAFlapAlongOneCrackWithoutCrumbs) {
             if (std::fabs(p.x - 0.5f) + 10 * p.y < std::fabs(g.x - 0.5f) + 10 * g.y) grab = i;
         }
         int diverged = 0;
+        double angle = 180.0;  // the smallest after any tear
         for (int f = 0; f < 120; ++f) {
             c->pull(grab, held_by_a_pin(*c, grab) ? vec3{0, -30, 0} : vec3{0, 0, 0});
+            const uint32_t t0 = c->tears();
             try {
                 c->step(1.0f / 60.0f);
             } catch (const tc::Error&) {
                 ++diverged;
             }
+            if (c->tears() != t0) {
+                const tc::ClothSnapshot s = c->snapshot();
+                angle = std::min(angle, smallest_angle_deg(s.rest, s.faces));
+            }
         }
         EXPECT_EQ(diverged, 0);
+        std::printf("smallest angle after a tear %.2f (the mesh's own %.2f)\n", angle,
+                    smallest_angle_deg(m.positions, m.faces));
+        EXPECT_GE(angle, 10.0);
         const tc::ClothSnapshot s = c->snapshot();
         expect_valid_mesh(s, area0, "point pull");
         const std::vector<double> a = piece_rest_areas(*c);
@@ -143,17 +161,26 @@ TEST(Tear, TwoHandsPullingAClothApartTearItInTwo) {
     const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
     const uint32_t left = 12 * 25, right = 12 * 25 + 24;  // the middles of the left and right borders
     int diverged = 0;
+    double angle = 180.0;  // the smallest after any tear
     for (int f = 0; f < 200; ++f) {
         const float d = 0.004f * f;
         c->pin(left, m.positions[left] - vec3{d, 0, 0});
         c->pin(right, m.positions[right] + vec3{d, 0, 0});
+        const uint32_t t0 = c->tears();
         try {
             c->step(1.0f / 60.0f);
         } catch (const tc::Error&) {
             ++diverged;
         }
+        if (c->tears() != t0) {
+            const tc::ClothSnapshot s = c->snapshot();
+            angle = std::min(angle, smallest_angle_deg(s.rest, s.faces));
+        }
     }
     EXPECT_EQ(diverged, 0);
+    std::printf("smallest angle after a tear %.2f (the mesh's own %.2f)\n", angle,
+                smallest_angle_deg(m.positions, m.faces));
+    EXPECT_GE(angle, 10.0);
     expect_valid_mesh(c->snapshot(), area0, "two hands");
     const std::vector<double> a = piece_rest_areas(*c);
     ASSERT_EQ(a.size(), 2u);
