@@ -132,7 +132,7 @@ TC_HD TC_INLINE void try_boundary_moves(const SmoothView& q, uint32_t v, const u
     const vec3 P = X[v];
     const vec3 du = X[bn[0]] - P, dw = X[bn[1]] - P, c = cross(du, dw);
     const float lu = dot(du, du), lw = dot(dw, dw);
-    if (!(dot(du, dw) < 0.0f) || !(dot(c, c) <= 1e-10f * lu * lw)) return;
+    if (!(dot(du, dw) < 0.0f) || !(dot(c, c) <= 1e-8f * lu * lw)) return;  // straight to within 1e-4 rad (rounding of CutPoints)
     const vec3 line = X[bn[1]] - X[bn[0]];
     const float L2 = dot(line, line);
     // where along the line: 0 at bn[0], 1 at bn[1]
@@ -153,7 +153,7 @@ TC_HD TC_INLINE void try_boundary_moves(const SmoothView& q, uint32_t v, const u
 // (q.worst[v] stays 2 where it does not move).
 TC_HD TC_INLINE void plan_smooth_move(const SmoothView& q, uint32_t v) {
     q.worst[v] = 2.0f;
-    if (!q.near_cut[v] || q.pinned[v] || dot(q.force[v], q.force[v]) > 0.0f || v == q.start_vertex ||
+    if (!q.near_cut[v] || q.pinned[v] || dot(q.force[v], q.force[v]) > 0.0f ||
         v == q.end_vertex || (q.tips && (v == q.tips[0] || v == q.tips[1])))
         return;
     const vec3 P = q.X[v];
