@@ -13,7 +13,9 @@
 //  - the node lands on a point of the old surface, and every attribute (rest,
 //    current position, velocity, uv, temperature, shrink) is interpolated
 //    there from the face (or boundary edge) it lands in.
-// Pinned and pulled nodes, the knife's end vertices and crack tips stay. A
+// Pinned and pulled nodes, the vertex the knife ends at and crack tips stay
+// (the vertex it starts at, an old tip, is inside the crack now and moves
+// like the crack's other vertices). A
 // move is kept only if its star's smallest angle (in the rest shape) grows,
 // so no face anywhere gets worse.
 //
