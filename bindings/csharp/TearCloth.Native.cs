@@ -207,6 +207,31 @@ namespace TearCloth
         public uint* Indices;
     }
 
+    /// <summary>tc_memory: where the pointers of a MappedBuffers point.</summary>
+    public enum Memory : uint
+    {
+        Host = 0,
+        CudaDevice = 1,
+    }
+
+    /// <summary>tc_mapped_buffers: the render data in the library's own memory
+    /// (tc_cloth_map_buffers), valid until the next call that changes the cloth.
+    /// Never free or write them.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public unsafe struct MappedBuffers
+    {
+        public uint StructSize;
+        public Memory Memory;
+        public uint VertexCount;
+        public uint IndexCount;
+        public float* PositionsXyz;
+        public float* NormalsXyz;
+        public uint* Indices;
+        public IntPtr CudaStream;  // a cudaStream_t where Memory is CudaDevice
+        public int CudaDevice;
+        public uint TopologyVersion;
+    }
+
     /// <summary>The C API, one declaration per function of tearcloth.h.</summary>
     public static unsafe class Native
     {
@@ -349,6 +374,12 @@ namespace TearCloth
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern Status tc_cloth_topology_version(IntPtr cloth, out uint version);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern void tc_mapped_buffers_init(ref MappedBuffers buffers, uint structSize);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_cloth_map_buffers(IntPtr cloth, ref MappedBuffers buffers);
 
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern Status tc_cloth_counts(IntPtr cloth, uint* outVertexCountOrNull,

@@ -698,6 +698,22 @@ namespace TearCloth
             }
         }
 
+        /// <summary>Writes the world positions and normals into buffers the library owns
+        /// and says where they and the indices lie (host memory on the CPU backend,
+        /// device memory written on CudaStream on CUDA): for a renderer that uploads
+        /// from them, or copies device to device, without a read-back. Valid until
+        /// the next call that changes the cloth; call it every frame after the step.</summary>
+        public MappedBuffers MapBuffers()
+        {
+            using (var l = Acquire())
+            {
+                var b = new MappedBuffers();
+                Native.tc_mapped_buffers_init(ref b, (uint)sizeof(MappedBuffers));
+                Check.Ok(Native.tc_cloth_map_buffers(l.Raw, ref b));
+                return b;
+            }
+        }
+
         /// <summary>The ids (as ReadPieceIds numbers them now) of the pieces that came off
         /// since the last call, ascending, into ids; returns how many. Of the parts of a split
         /// piece, the one with the most vertices stays the piece it was. Throws

@@ -338,6 +338,40 @@ TC_API tc_status tc_cloth_read_mesh(const tc_cloth* cloth, const tc_mesh_buffers
  * Since 1.4. */
 TC_API tc_status tc_cloth_topology_version(const tc_cloth* cloth, uint32_t* out_version);
 
+/* Where the pointers of a tc_mapped_buffers point. Since 1.5. */
+typedef enum tc_memory {
+    TC_MEMORY_HOST = 0,       /* host memory (the CPU backend) */
+    TC_MEMORY_CUDA_DEVICE = 1 /* CUDA device memory of device cuda_device */
+} tc_memory;
+
+/* The render data in the backend's own memory, for a host that reads them
+ * where they lie instead of copying them out: a CUDA-aware renderer copies
+ * or maps them device to device, a CPU host uploads straight from them.
+ * Filled by tc_cloth_map_buffers; set struct_size with
+ * tc_mapped_buffers_init. Since 1.5. */
+typedef struct tc_mapped_buffers {
+    uint32_t struct_size;
+    uint32_t memory;            /* a tc_memory */
+    uint32_t vertex_count;      /* vertices in positions_xyz and normals_xyz */
+    uint32_t index_count;       /* indices in indices (3 a face) */
+    const float* positions_xyz; /* world positions, 3 floats a vertex, packed */
+    const float* normals_xyz;   /* unit vertex normals, 3 floats a vertex, packed */
+    const uint32_t* indices;    /* 3 a face */
+    void* cuda_stream;          /* TC_MEMORY_CUDA_DEVICE: the cudaStream_t the data are written on; else NULL */
+    int32_t cuda_device;        /* TC_MEMORY_CUDA_DEVICE: the device ordinal; else -1 */
+    uint32_t topology_version;  /* as tc_cloth_topology_version */
+} tc_mapped_buffers;
+TC_API void tc_mapped_buffers_init(tc_mapped_buffers* buffers, uint32_t struct_size);
+/* Writes the cloth's world positions and normals as they are now into
+ * buffers the cloth owns, and fills *out with where they and the index
+ * buffer lie. It does not wait: on CUDA the writes are queued on cuda_stream,
+ * so order what reads them after that stream (cudaStreamWaitEvent on an
+ * event recorded there, or a synchronize). The pointers stay valid until the
+ * next call that changes the cloth (a step, a cut, a pin, a set_*) or
+ * destroys it: call it again every frame, after the step. The memory is the
+ * library's: never free or write it. Since 1.5. */
+TC_API tc_status tc_cloth_map_buffers(tc_cloth* cloth, tc_mapped_buffers* out);
+
 /* Either output may be NULL, not both. */
 TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count_or_null,
                                  uint32_t* out_index_count_or_null);

@@ -262,6 +262,41 @@ TC_API tc_status tc_cloth_read_mesh(const tc_cloth* cloth, const tc_mesh_buffers
     });
 }
 
+TC_API void tc_mapped_buffers_init(tc_mapped_buffers* b, uint32_t struct_size) {
+    tc_mapped_buffers full{};
+    full.cuda_device = -1;
+    write_struct_prefix(b, full, struct_size);
+}
+
+TC_API tc_status tc_cloth_map_buffers(tc_cloth* cloth, tc_mapped_buffers* out) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CLOTH(cloth, co);
+        TC_REQUIRE_PTR(out);
+        const uint32_t size = out->struct_size;
+        // the struct as 1.5 made it: a later, bigger one still takes the old hosts' size
+        constexpr uint32_t kSize15 = uint32_t(offsetof(tc_mapped_buffers, topology_version) + sizeof(uint32_t));
+        if (size < kSize15)
+            return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_map_buffers: struct_size " + std::to_string(size) +
+                                                   " is smaller than tc_mapped_buffers of version 1.5 (" +
+                                                   std::to_string(kSize15) + "): fill it with tc_mapped_buffers_init first");
+        const tc::MappedBuffers m = co->impl->map_buffers();
+        tc_mapped_buffers b{};
+        b.struct_size = size;
+        b.memory = m.device ? TC_MEMORY_CUDA_DEVICE : TC_MEMORY_HOST;
+        b.vertex_count = m.vertex_count;
+        b.index_count = 3 * m.face_count;
+        b.positions_xyz = reinterpret_cast<const float*>(m.positions);
+        b.normals_xyz = reinterpret_cast<const float*>(m.normals);
+        b.indices = m.indices;
+        b.cuda_stream = m.stream;
+        b.cuda_device = m.device ? m.device_ordinal : -1;
+        b.topology_version = co->impl->topology_changes();
+        // a newer host's struct keeps its tail
+        std::memcpy(out, &b, size < sizeof b ? size : sizeof b);
+        return TC_OK;
+    });
+}
+
 TC_API tc_status tc_cloth_topology_version(const tc_cloth* cloth, uint32_t* out_version) {
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);

@@ -18,6 +18,19 @@
 
 namespace tc {
 
+// Render data where the backend keeps them (Cloth::map_buffers): #V world
+// positions, #V unit normals, #F by 3 indices, in host memory (CPU) or device
+// memory written on `stream` (CUDA).
+struct MappedBuffers {
+    const vec3* positions = nullptr;
+    const vec3* normals = nullptr;
+    const uint32_t* indices = nullptr;
+    uint32_t vertex_count = 0, face_count = 0;
+    bool device = false;
+    void* stream = nullptr;  // cudaStream_t on CUDA
+    int device_ordinal = -1;
+};
+
 // A host copy of every array of a cloth, for tests and comparisons.
 struct ClothSnapshot {
     std::vector<vec3> x, v, rest;
@@ -89,6 +102,10 @@ public:
     virtual void read_indices(uint32_t* out) const = 0;
     // Any of the four (each may be null) with one wait for the backend.
     virtual void read_mesh(vec3* x, vec3* normals, vec2* uv, uint32_t* indices) = 0;
+    // Writes world positions and normals into arrays the cloth owns and says
+    // where they and the indices lie; no wait (on CUDA the writes are queued
+    // on the cloth's stream). Valid until the next call that changes the cloth.
+    virtual MappedBuffers map_buffers() = 0;
 
     // Cuts along the knife's surface, against the current shape or the rest
     // shape; all or nothing. Returns the number of faces cut.

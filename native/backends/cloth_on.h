@@ -373,6 +373,30 @@ public:
         vertex_normals(ex_, st_, n.data());
         n.download(out, st_.vertex_count);
     }
+    MappedBuffers map_buffers() override {
+        const uint32_t V = st_.vertex_count;
+        if (mapped_x_.size() != V) {
+            mapped_x_ = Array<vec3>(ex_.memory(), V);
+            mapped_n_ = Array<vec3>(ex_.memory(), V);
+        }
+        const vec3* x = st_.x.data();
+        vec3* world = mapped_x_.data();
+        const vec3 anchor = anchor_;
+        ex_.for_each(V, [=] TC_HD(uint32_t i) { world[i] = x[i] + anchor; });
+        vertex_normals(ex_, st_, mapped_n_.data());
+        MappedBuffers m;
+        m.positions = mapped_x_.data();
+        m.normals = mapped_n_.data();
+        m.indices = st_.faces.data();
+        m.vertex_count = V;
+        m.face_count = st_.face_count;
+        m.device = Ex::is_device;
+        if constexpr (Ex::is_device) {
+            m.stream = static_cast<void*>(ex_.stream());
+            m.device_ordinal = ex_.device();
+        }
+        return m;
+    }
     void read_uvs(vec2* out) const override { st_.uv.download(out, st_.vertex_count); }
     void read_indices(uint32_t* out) const override { st_.faces.download(out, 3 * size_t(st_.face_count)); }
     void read_mesh(vec3* x, vec3* normals, vec2* uv, uint32_t* indices) override {
@@ -650,6 +674,7 @@ private:
     uint32_t created_vertices_;  // ... and the vertex count
     float rest_diagonal_;        // the rest shape's bounding-box diagonal at creation
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
+    Array<vec3> mapped_x_, mapped_n_;  // map_buffers' world positions and normals
     vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused
 };
 

@@ -18,6 +18,7 @@ add_executable(capi_tests
   test_colliders.cpp
   test_heat.cpp
   test_readback.cpp
+  test_mapped_buffers.cpp
   test_cut.cpp
   test_regressions.cpp
   test_extremes.cpp)
@@ -25,6 +26,12 @@ target_include_directories(capi_tests PRIVATE ${TC_CATCH2_DIR})
 target_link_libraries(capi_tests PRIVATE tearcloth Threads::Threads)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(capi_tests PRIVATE -Wall -Wextra)
+endif()
+# A CUDA-aware host's view of tc_cloth_map_buffers: the test reads the
+# device data back with its own CUDA runtime.
+if(TARGET CUDA::cudart_static)
+  target_link_libraries(capi_tests PRIVATE CUDA::cudart_static)
+  target_compile_definitions(capi_tests PRIVATE TC_TEST_CUDART)
 endif()
 add_test(NAME capi_tests COMMAND capi_tests)
 

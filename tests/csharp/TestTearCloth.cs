@@ -256,6 +256,14 @@ static unsafe class TestTearCloth
         Check(mb->VertexCapacity == 0 && mb->IndexCapacity == 0 && mb->PositionsXyz == null && mb->Indices == null,
               "tc_mesh_buffers_init zeroes the rest");
 
+        for (int i = 0; i < 1024; ++i) buffer[i] = 0xAB;
+        Native.tc_mapped_buffers_init(ref *(MappedBuffers*)buffer, 1024);
+        uint libraryMapped = ((MappedBuffers*)buffer)->StructSize;
+        Check(libraryMapped == (uint)sizeof(MappedBuffers), "library tc_mapped_buffers is " + libraryMapped +
+                                                               " bytes, binding " + sizeof(MappedBuffers));
+        Check(((MappedBuffers*)buffer)->CudaDevice == -1 && ((MappedBuffers*)buffer)->PositionsXyz == null,
+              "tc_mapped_buffers_init sets its defaults");
+
         // A 1.0 host's struct ends before heat_diffusivity: the library must
         // fill exactly that much, which pins down that field's offset.
         ClothDesc old;
@@ -1051,6 +1059,40 @@ static unsafe class TestTearCloth
         }
     }
 
+    static void TestMapBuffers()
+    {
+        using (var ctx = NewContext())
+        using (var c = Cloth.CreateGrid(ctx, Wall(9)))
+        {
+            c.Cut(new[] { new Vector3(-0.1f, 0.45f, 0), new Vector3(1.1f, 0.55f, 0) }, new Vector3(0, 0, 0.1f));
+            Steps(c, 5);
+            int nv = c.VertexCount, ni = c.IndexCount;
+            MappedBuffers m = c.MapBuffers();
+            Check(m.StructSize == (uint)sizeof(MappedBuffers) && sizeof(MappedBuffers) == 24 + 4 * IntPtr.Size,
+                  "MappedBuffers is " + sizeof(MappedBuffers) + " bytes");
+            Check(m.VertexCount == nv && m.IndexCount == ni, "MapBuffers counts " + m.VertexCount + "/" + m.IndexCount);
+            Check(m.PositionsXyz != null && m.NormalsXyz != null && m.Indices != null, "MapBuffers gives pointers");
+            if (m.Memory == Memory.Host)
+            {
+                var pos = new float[3 * nv];
+                var nrm = new float[3 * nv];
+                var idx = new uint[ni];
+                c.ReadPositions(pos);
+                c.ReadNormals(nrm);
+                c.ReadIndices(idx);
+                bool same = m.CudaDevice == -1 && m.CudaStream == IntPtr.Zero;
+                for (int i = 0; i < 3 * nv; ++i) same &= m.PositionsXyz[i] == pos[i] && m.NormalsXyz[i] == nrm[i];
+                for (int i = 0; i < ni; ++i) same &= m.Indices[i] == idx[i];
+                Check(same, "host MapBuffers equals the reads");
+            }
+            else
+            {
+                Check(m.Memory == Memory.CudaDevice && m.CudaDevice >= 0 && m.CudaStream != IntPtr.Zero,
+                      "device MapBuffers names its device and stream");
+            }
+        }
+    }
+
     static bool Same(float[] a, float[] b)
     {
         if (a.Length != b.Length) return false;
@@ -1387,6 +1429,7 @@ static unsafe class TestTearCloth
         Run("new pieces", TestNewPieces);
         Run("screen cut", TestScreenCut);
         Run("ReadMesh", TestReadMesh);
+        Run("MapBuffers", TestMapBuffers);
         Run("budget", TestBudget);
         Run("heat", TestHeat);
         Run("bad input", TestBadInput);

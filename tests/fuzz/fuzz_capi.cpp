@@ -221,6 +221,16 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                     (std::memcmp(x.data(), before.x.data(), before.x.size() * sizeof(float)) ||
                      std::memcmp(idx.data(), before.idx.data(), before.idx.size() * sizeof(uint32_t))))
                     violation("read_mesh disagrees with the single reads");
+                // and the buffers in place hold the same (host memory on the CPU backend)
+                tc_mapped_buffers m;
+                tc_mapped_buffers_init(&m, sizeof m);
+                if (tc_cloth_map_buffers(c, &m) != TC_OK || m.vertex_count != before.vertices ||
+                    m.index_count != before.idx.size())
+                    violation("map_buffers failed or gave other counts");
+                if (m.memory == TC_MEMORY_HOST && before.vertices &&
+                    (std::memcmp(m.positions_xyz, before.x.data(), before.x.size() * sizeof(float)) ||
+                     std::memcmp(m.indices, before.idx.data(), before.idx.size() * sizeof(uint32_t))))
+                    violation("map_buffers disagrees with the reads");
                 break;
             }
             case 11: {  // new pieces: ids of live pieces, ascending, fewer than the pieces; read marks them
