@@ -130,6 +130,25 @@ public:
         result["topology_version"] = version;
         return result;
     }
+    // where the render data lie in the backend's memory (tc_cloth_map_buffers),
+    // the pointers as integers (for CuPy's UnownedMemory, or ctypes)
+    py::dict map_buffers() {
+        std::lock_guard<std::mutex> lock(ctx_->mutex());
+        tc_mapped_buffers m;
+        tc_mapped_buffers_init(&m, sizeof m);
+        check(tc_cloth_map_buffers(handle(), &m));
+        py::dict result;
+        result["memory"] = m.memory == TC_MEMORY_CUDA_DEVICE ? "cuda" : "host";
+        result["vertex_count"] = m.vertex_count;
+        result["index_count"] = m.index_count;
+        result["positions_ptr"] = reinterpret_cast<uintptr_t>(m.positions_xyz);
+        result["normals_ptr"] = reinterpret_cast<uintptr_t>(m.normals_xyz);
+        result["indices_ptr"] = reinterpret_cast<uintptr_t>(m.indices);
+        result["cuda_stream"] = reinterpret_cast<uintptr_t>(m.cuda_stream);
+        result["cuda_device"] = m.cuda_device;
+        result["topology_version"] = m.topology_version;
+        return result;
+    }
     void set_spheres(const py::object& spheres) {
         farray rows;
         py::ssize_t count = 0;

@@ -245,6 +245,11 @@ void bind_cloth_cuts_and_topology(ClothClass& cloth_class) {
              "Changes whenever a cut, tear or melt added or removed vertices or faces, and only then.")
         .def("mesh", &Cloth::mesh,
              "dict of positions (V,3), normals (V,3), uvs (V,2), indices (F,3) and topology_version, read in one call.")
+        .def("map_buffers", &Cloth::map_buffers,
+             "Where the render data lie in the backend's own memory: dict of memory ('host' or 'cuda'), "
+             "vertex_count, index_count, positions_ptr, normals_ptr, indices_ptr (integers: float32 xyz, "
+             "float32 xyz, uint32), cuda_stream, cuda_device, topology_version. Valid until the next call "
+             "that changes the cloth; the memory is the library's.")
         .def("events", &Cloth::events,
              "What happened since creation: dict of cuts, tears, melts, topology_changes, pieces, faces_cut.")
         .def("piece_ids", &Cloth::piece_ids, "(V,) uint32 connected-piece id per vertex.")

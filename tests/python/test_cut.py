@@ -190,6 +190,32 @@ def test_mesh_reads_every_buffer_at_once_and_tracks_the_topology(ctx):
     assert len(m2["indices"]) > len(m["indices"])
 
 
+def test_map_buffers_point_at_what_the_reads_copy(ctx, backend):
+    import ctypes
+    cloth = ctx.create_grid(width=1.0, height=1.0, res_u=16, res_v=16)
+    cloth.pin(16 * 17)
+    for _ in range(5):
+        cloth.step(1.0 / 60.0)
+    assert cloth.cut_rest(ACROSS, BLADE) > 0
+    cloth.step(1.0 / 60.0)
+    m = cloth.map_buffers()
+    n = m["vertex_count"]
+    assert n == len(cloth.positions) and m["index_count"] == cloth.indices.size
+    assert m["topology_version"] == cloth.topology_version() == 1
+    if backend == "cuda":
+        assert m["memory"] == "cuda" and m["cuda_stream"] != 0 and m["cuda_device"] >= 0
+        return  # device memory: a CUDA-aware host reads it (the C API test does)
+    assert m["memory"] == "host" and m["cuda_stream"] == 0 and m["cuda_device"] == -1
+
+    def view(ptr, ctype, count):
+        return np.ctypeslib.as_array(ctypes.cast(ptr, ctypes.POINTER(ctype)), shape=(count,)).copy()
+
+    np.testing.assert_array_equal(view(m["positions_ptr"], ctypes.c_float, 3 * n).reshape(n, 3), cloth.positions)
+    np.testing.assert_array_equal(view(m["normals_ptr"], ctypes.c_float, 3 * n).reshape(n, 3), cloth.normals)
+    np.testing.assert_array_equal(view(m["indices_ptr"], ctypes.c_uint32, m["index_count"]).reshape(-1, 3),
+                                  cloth.indices)
+
+
 def test_set_pins_holds_an_edge_and_refuses_bad_lists_whole(ctx):
     cloth = ctx.create_grid(width=1.0, height=1.0, res_u=8, res_v=8)
     top = np.arange(72, 81)
