@@ -1,4 +1,4 @@
-// tear_length.h - where a crack's step ends. A crack runs about one mean edge
+// tear_end.h - where a crack's step ends. A crack runs about one mean edge
 // a tear, along its tear line, but neither is exact, and where its end lands
 // decides the faces about the new tip: an end a hair from a side of its face
 // (or from the border) makes a face CutPoint beside that side and a sliver
