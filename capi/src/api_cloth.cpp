@@ -240,13 +240,10 @@ TC_API tc_status tc_cloth_read_mesh(const tc_cloth* cloth, const tc_mesh_buffers
         TC_REQUIRE_PTR(buffers);
         // the struct as 1.4 made it; a later one may grow past it
         constexpr uint32_t kSize14 = uint32_t(offsetof(tc_mesh_buffers, indices) + sizeof(uint32_t*));
-        if (buffers->struct_size < kSize14)
-            return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_read_mesh: buffers->struct_size " +
-                                                   std::to_string(buffers->struct_size) +
-                                                   " is smaller than tc_mesh_buffers of version 1.4 (" +
-                                                   std::to_string(kSize14) + "): fill it with tc_mesh_buffers_init first");
-        tc_mesh_buffers b{};
-        std::memcpy(&b, buffers, buffers->struct_size < sizeof b ? buffers->struct_size : sizeof b);
+        if (tc_status s = check_struct_size(buffers->struct_size, kSize14, "tc_cloth_read_mesh", "tc_mesh_buffers",
+                                            "1.4", "fill it with tc_mesh_buffers_init first"))
+            return s;
+        const tc_mesh_buffers b = read_struct_prefix(buffers);
         const uint32_t nv = co->impl->vertex_count(), ni = 3 * co->impl->face_count();
         if (out_vertex_count) *out_vertex_count = nv;
         if (out_index_count) *out_index_count = ni;
@@ -272,16 +269,13 @@ TC_API tc_status tc_cloth_map_buffers(tc_cloth* cloth, tc_mapped_buffers* out) {
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out);
-        const uint32_t size = out->struct_size;
         // the struct as 1.5 made it: a later, bigger one still takes the old hosts' size
         constexpr uint32_t kSize15 = uint32_t(offsetof(tc_mapped_buffers, topology_version) + sizeof(uint32_t));
-        if (size < kSize15)
-            return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_map_buffers: struct_size " + std::to_string(size) +
-                                                   " is smaller than tc_mapped_buffers of version 1.5 (" +
-                                                   std::to_string(kSize15) + "): fill it with tc_mapped_buffers_init first");
+        if (tc_status s = check_struct_size(out->struct_size, kSize15, "tc_cloth_map_buffers", "tc_mapped_buffers",
+                                            "1.5", "fill it with tc_mapped_buffers_init first"))
+            return s;
         const tc::MappedBuffers m = co->impl->map_buffers();
         tc_mapped_buffers b{};
-        b.struct_size = size;
         b.memory = m.device ? TC_MEMORY_CUDA_DEVICE : TC_MEMORY_HOST;
         b.vertex_count = m.vertex_count;
         b.index_count = 3 * m.face_count;
@@ -291,8 +285,7 @@ TC_API tc_status tc_cloth_map_buffers(tc_cloth* cloth, tc_mapped_buffers* out) {
         b.cuda_stream = m.stream;
         b.cuda_device = m.device ? m.device_ordinal : -1;
         b.topology_version = co->impl->topology_changes();
-        // a newer host's struct keeps its tail
-        std::memcpy(out, &b, size < sizeof b ? size : sizeof b);
+        write_struct_out(out, b);
         return TC_OK;
     });
 }

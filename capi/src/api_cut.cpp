@@ -79,24 +79,19 @@ TC_API tc_status tc_cloth_read_events(const tc_cloth* cloth, tc_cloth_events* ou
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
         TC_REQUIRE_PTR(out_events);
-        const uint32_t size = out_events->struct_size;
         // the struct as 1.3 made it: a later, bigger one still takes the old hosts' size
         constexpr uint32_t kSize13 = uint32_t(offsetof(tc_cloth_events, faces_cut) + sizeof(uint64_t));
-        if (size < kSize13)
-            return error(TC_ERROR_STRUCT_SIZE, "tc_cloth_read_events: struct_size " + std::to_string(size) +
-                                                   " is smaller than tc_cloth_events of version 1.3 (" +
-                                                   std::to_string(kSize13) + ")");
+        if (tc_status s = check_struct_size(out_events->struct_size, kSize13, "tc_cloth_read_events",
+                                            "tc_cloth_events", "1.3"))
+            return s;
         tc_cloth_events e{};
-        e.struct_size = uint32_t(sizeof e);
         e.cuts = co->impl->cuts();
         e.tears = co->impl->tears();
         e.melts = co->impl->melts();
         e.topology_changes = co->impl->topology_changes();
         e.pieces = co->impl->pieces(nullptr);
         e.faces_cut = co->impl->faces_cut_total();
-        // an older host's struct gets what it holds, a newer one's keeps its tail
-        std::memcpy(out_events, &e, size < sizeof e ? size : sizeof e);
-        out_events->struct_size = size;
+        write_struct_out(out_events, e);
         return TC_OK;
     });
 }

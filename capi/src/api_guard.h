@@ -141,6 +141,37 @@ void write_struct_prefix(T* out, T full, uint32_t struct_size) {
     std::memcpy(out, &full, n);
 }
 
+// Checks that a struct a host hands in or out is at least as big as in the
+// version that brought the call (min_size): a smaller one comes from a header
+// older than the call, or was never filled in.
+inline tc_status check_struct_size(uint32_t struct_size, uint32_t min_size, const char* fn, const char* type,
+                                   const char* version, const char* hint = nullptr) {
+    if (struct_size >= min_size) return TC_OK;
+    std::string m = std::string(fn) + ": struct_size " + std::to_string(struct_size) + " is smaller than " + type +
+                    " of version " + version + " (" + std::to_string(min_size) + ")";
+    if (hint) m += std::string(": ") + hint;
+    return error(TC_ERROR_STRUCT_SIZE, m);
+}
+
+// A host's struct as far as both sides know it: its first struct_size bytes
+// (at most sizeof(T)) over a zeroed T.
+template <class T>
+T read_struct_prefix(const T* in) {
+    T v{};
+    std::memcpy(&v, in, in->struct_size < sizeof v ? in->struct_size : sizeof v);
+    return v;
+}
+
+// Hands v back in the host's struct: at most its struct_size bytes, so that
+// an older host's struct is not written past and a newer one keeps its tail;
+// struct_size stays the host's.
+template <class T>
+void write_struct_out(T* out, T v) {
+    const uint32_t size = out->struct_size;
+    v.struct_size = size;
+    std::memcpy(out, &v, size < sizeof v ? size : sizeof v);
+}
+
 inline tc_status check_capacity(uint32_t have, uint32_t need, const char* fn, const char* what) {
     if (have < need)
         return error(TC_ERROR_CAPACITY_TOO_SMALL, std::string(fn) + ": capacity " + std::to_string(have) + " " + what +
