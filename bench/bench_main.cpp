@@ -48,8 +48,9 @@ json summary_json(const Summary& s) { return json{{"median_ms", s.median * 1e3},
 
 struct CutSamples {
     std::vector<double> total, crossings, cutinfo, scans, nodes, faces, mapping, rebuild;
-    std::vector<double> launches;
-    void add(const tc::CutTimings& t, double launches_delta) {
+    std::vector<double> launches, waits;
+    void add(const tc::CutTimings& t, double launches_delta, double waits_delta) {
+        waits.push_back(waits_delta);
         total.push_back(t.total);
         crossings.push_back(t.crossings);
         cutinfo.push_back(t.cutinfo);
@@ -69,7 +70,8 @@ struct CutSamples {
                     {"new_faces", summary_json(tcb::summarize(faces))},
                     {"mapping", summary_json(tcb::summarize(mapping))},
                     {"topology_constraint_rebuild", summary_json(tcb::summarize(rebuild))},
-                    {"launches", tcb::summarize(launches).median}};
+                    {"launches", tcb::summarize(launches).median},
+                    {"host_waits", tcb::summarize(waits).median}};
     }
 };
 
@@ -106,19 +108,32 @@ struct Bench {
     }
 
     // The solve's time; a tethers' rebuild (after a cut) is added to tethers.
+    // host waits of the steps timed since the scene began (step_waits.clear())
+    std::vector<double> step_waits;
+
     double timed_step(tc::Cloth& c, std::vector<double>& launches, std::vector<double>* tethers = nullptr) {
-        const uint64_t l0 = be->stats().launches;
+        const tc::BackendStats s0 = be->stats();
         c.step(1.0f / 60.0f);
-        launches.push_back(double(be->stats().launches - l0));
+        launches.push_back(double(be->stats().launches - s0.launches));
+        step_waits.push_back(double(be->stats().host_waits - s0.host_waits));
         if (tethers && c.last_tether_seconds() > 0) tethers->push_back(c.last_tether_seconds());
         return c.last_step_seconds();
     }
 
     double timed_cut(tc::Cloth& c, const tc::Knife& k, bool rest, CutSamples& cs) {
-        const uint64_t l0 = be->stats().launches;
+        const tc::BackendStats s0 = be->stats();
         const uint32_t n = c.cut(k, rest);
-        if (n) cs.add(c.last_cut_timings(), double(be->stats().launches - l0));
+        if (n)
+            cs.add(c.last_cut_timings(), double(be->stats().launches - s0.launches),
+                   double(be->stats().host_waits - s0.host_waits));
         return n ? c.last_cut_timings().total : 0.0;
+    }
+
+    // The host syncs (CUDA) a step and a cut make, medians: the cut's are what
+    // sizes its arrays, the step's its divergence check and any repair.
+    void print_waits(const CutSamples& cs) const {
+        std::printf("%-6s %-22s %9s host waits: %.0f a step, %.0f a cut\n", name.c_str(), "", "",
+                    tcb::summarize(step_waits).median, tcb::summarize(cs.waits).median);
     }
 
     void print_row(const std::string& scene, uint32_t faces, const Summary& step, const Summary* cut,
@@ -145,6 +160,7 @@ struct Bench {
         }
         std::vector<double> steps, cuts, frames, launches, tethers;
         CutSamples cs;
+        step_waits.clear();
         uint32_t faces = uint32_t(m.faces.size() / 3), V = 0, E = 0;
         for (int r = 0; r < opt.reps; ++r) {
             auto c = curtain(m);
@@ -170,12 +186,14 @@ struct Bench {
         const double floor = double(params().substeps) * opt.iterations * step_iteration_bytes(V, faces, E) / bandwidth;
         print_row(label, faces, st, &ct, &fr, floor, tcb::summarize(launches).median);
         std::printf("%-6s %-22s %9s tethers' rebuild after a cut: %.3f ms\n", name.c_str(), "", "", te.median * 1e3);
+        print_waits(cs);
         out.push_back(json{{"backend", name},
                            {"scene", label},
                            {"faces", faces},
                            {"iterations", opt.iterations}, {"substeps", params().substeps},
                            {"step", summary_json(st)},
                            {"step_launches", tcb::summarize(launches).median},
+                           {"step_host_waits", tcb::summarize(step_waits).median},
                            {"step_floor_ms", floor * 1e3},
                            {"cut", cs.to_json()},
                            {"cut_floor_ms", 2 * state_bytes(V, faces, E) / bandwidth * 1e3},
@@ -192,6 +210,7 @@ struct Bench {
         for (int w = 0; w < 30; ++w) c->step(1.0f / 60.0f);
         std::vector<double> steps, cuts, frames, launches;
         CutSamples cs;
+        step_waits.clear();
         const int F = opt.frames;
         std::vector<tc::vec3> pos;
         std::vector<double> tethers;
@@ -220,6 +239,7 @@ struct Bench {
         print_row("17 drag cut", faces, st, &ct, &fr, 0, tcb::summarize(launches).median);
         // a drag from 0.05 to 0.95 stays inside: one piece, however many strokes
         print_quality(*c, m);
+        print_waits(cs);
         std::printf("%-6s %-22s %9s (step includes the tethers' rebuild after each cut: %.3f ms)\n", name.c_str(), "",
                     "", tcb::summarize(tethers).median * 1e3);
         out.push_back(json{{"backend", name},
@@ -228,6 +248,7 @@ struct Bench {
                            {"iterations", opt.iterations}, {"substeps", params().substeps},
                            {"frames", F},
                            {"step_with_tether_rebuild", summary_json(st)},
+                           {"step_host_waits", tcb::summarize(step_waits).median},
                            {"tether_rebuild", summary_json(tcb::summarize(tethers))},
                            {"cut", cs.to_json()},
                            {"frame_with_cut", summary_json(fr)}});

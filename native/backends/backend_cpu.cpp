@@ -14,7 +14,8 @@ class CpuBackend final : public Backend {
 public:
     explicit CpuBackend(int threads) : ex_(threads) {}
     BackendStats stats() const override {
-        return BackendStats{ex_.launches(), ex_.memory().bytes_in_use(), ex_.memory().peak_bytes()};
+        return BackendStats{ex_.launches(), ex_.memory().host_waits(), ex_.memory().bytes_in_use(),
+                            ex_.memory().peak_bytes()};
     }
     void reset_peak() override { ex_.memory().reset_peak(); }
     double copy_bandwidth() override {

@@ -128,6 +128,7 @@ enum class BackendKind { cpu, cuda };
 // Counters of a backend, for the benchmark.
 struct BackendStats {
     uint64_t launches = 0;  // kernel launches (CUDA) or parallel passes (CPU)
+    uint64_t host_waits = 0;  // host syncs on CUDA; the same calls counted on the CPU (Memory::host_waits)
     size_t bytes_in_use = 0, peak_bytes = 0;
 };
 

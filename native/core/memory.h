@@ -27,6 +27,14 @@ public:
     size_t bytes_in_use() const { return in_use_; }
     size_t peak_bytes() const { return peak_; }
     void reset_peak() { peak_ = in_use_; }
+    // Times the host has waited for this space's work so far (a copy in or
+    // out, a value read back, a finish). Both backends count the same calls,
+    // so the CPU's count is the GPU's host syncs for the same work, except
+    // where the code asks Ex::is_device (the tethers' sweeps read their list
+    // on the CPU every sweep, on a GPU every 16th). The bench reports it per
+    // cut and per step.
+    uint64_t host_waits() const { return waits_; }
+    void count_wait() const { ++waits_; }
     // Throws tc::Error(Status::out_of_memory) when the space is exhausted
     // (or an allocation fault is due).
     void* allocate(size_t bytes) {
@@ -55,6 +63,7 @@ protected:
 
 private:
     size_t in_use_ = 0, peak_ = 0;
+    mutable uint64_t waits_ = 0;
 };
 
 template <class T>

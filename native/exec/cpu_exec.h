@@ -38,8 +38,15 @@ public:
         count_free(bytes);
         std::free(b);
     }
-    void to_space(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
-    void to_host(void* dst, const void* src, size_t bytes) const override { std::memcpy(dst, src, bytes); }
+    void to_space(void* dst, const void* src, size_t bytes) override {
+        count_wait();
+        std::memcpy(dst, src, bytes);
+    }
+    void to_host(void* dst, const void* src, size_t bytes) const override {
+        count_wait();
+        std::memcpy(dst, src, bytes);
+    }
+    void finish() const override { count_wait(); }
     void within(void* dst, const void* src, size_t bytes) override { std::memmove(dst, src, bytes); }
     void zero(void* dst, size_t bytes) override { std::memset(dst, 0, bytes); }
     bool is_host() const override { return true; }
@@ -112,9 +119,16 @@ public:
     // The same as exclusive_scan without reading the total back (that costs
     // nothing here; on the GPU it saves a host sync where the caller knows the
     // total or does not need it).
-    void exclusive_scan_no_total(const uint32_t* in, uint32_t* out, uint32_t n) { exclusive_scan(in, out, n); }
+    void exclusive_scan_no_total(const uint32_t* in, uint32_t* out, uint32_t n) { scan(in, out, n); }
     // out[i] = sum of in[0..i); returns the total. in and out may be the same.
     uint32_t exclusive_scan(const uint32_t* in, uint32_t* out, uint32_t n) {
+        if (n == 0) return 0;
+        mem_.count_wait();  // the GPU reads the total back
+        return scan(in, out, n);
+    }
+
+private:
+    uint32_t scan(const uint32_t* in, uint32_t* out, uint32_t n) {
         if (n == 0) return 0;
         launches_ += 2;
         const int chunks = (threads_ > 1 && n >= 65536) ? threads_ : 1;
@@ -145,12 +159,18 @@ public:
         return static_cast<uint32_t>(sums[chunks]);
     }
 
+public:
+
     uint32_t reduce_max(const uint32_t* in, uint32_t n) {
+        if (n == 0) return 0;
+        mem_.count_wait();
         uint32_t m = 0;
         for (uint32_t i = 0; i < n; ++i) m = std::max(m, in[i]);
         return m;
     }
     uint32_t reduce_sum(const uint32_t* in, uint32_t n) {
+        if (n == 0) return 0;
+        mem_.count_wait();
         uint64_t s = 0;
         for (uint32_t i = 0; i < n; ++i) s += in[i];
         return static_cast<uint32_t>(s);
@@ -158,9 +178,10 @@ public:
 
     template <class T>
     T read(const T* p) const {
+        mem_.count_wait();
         return *p;
     }
-    void sync() {}
+    void sync() { mem_.count_wait(); }
 
     // The CPU has no graphs: a recorded sequence simply runs.
     struct GraphCache {};

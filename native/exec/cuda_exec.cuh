@@ -78,16 +78,21 @@ public:
     }
     void to_space(void* dst, const void* src, size_t bytes) override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_));
+        count_wait();
         TC_CUDA(cudaStreamSynchronize(stream_));
     }
     void to_host(void* dst, const void* src, size_t bytes) const override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_));
+        count_wait();
         TC_CUDA(cudaStreamSynchronize(stream_));
     }
     void to_host_async(void* dst, const void* src, size_t bytes) const override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToHost, stream_));
     }
-    void finish() const override { TC_CUDA(cudaStreamSynchronize(stream_)); }
+    void finish() const override {
+        count_wait();
+        TC_CUDA(cudaStreamSynchronize(stream_));
+    }
     void within(void* dst, const void* src, size_t bytes) override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyDeviceToDevice, stream_));
     }
@@ -207,12 +212,16 @@ public:
     T read(const T* p) {
         static_assert(sizeof(T) <= 64, "read() is for single values");
         TC_CUDA(cudaMemcpyAsync(pinned_, p, sizeof(T), cudaMemcpyDeviceToHost, stream_));
+        mem_.count_wait();
         TC_CUDA(cudaStreamSynchronize(stream_));
         T v;
         memcpy(&v, pinned_, sizeof(T));
         return v;
     }
-    void sync() { TC_CUDA(cudaStreamSynchronize(stream_)); }
+    void sync() {
+        mem_.count_wait();
+        TC_CUDA(cudaStreamSynchronize(stream_));
+    }
 
     // A recorded sequence of launches, replayed as one CUDA graph while its key
     // (what the launches depend on: buffers, sizes, parameters) is unchanged.
