@@ -34,12 +34,18 @@ enum : uint32_t {
 //              CutPoint is the tip a later stroke goes on from
 //   bits 18-19 the knife's start (18) or end (19) lies in the face too near
 //              its sides for a CutPoint: the face is not cut, and its one
-//              port (an edge CutPoint, or the node in bits 4-6) is the tip
+//              port (an edge CutPoint, or the node in bits 4-6) is the tip;
+//              or, in a face of two ports cut straight between them, the
+//              port in bits 20-22 is the tip
+//   bits 20-22 (kFaceTipPort) 1 + the local id of the port that is the tip
+//              of such a two-port face (0 where bits 18-19 name the one port)
 enum : uint32_t {
     kFaceTipStart = 1u << 16,
     kFaceTipEnd = 1u << 17,
     kFaceTipStartAtPort = 1u << 18,
     kFaceTipEndAtPort = 1u << 19,
+    kFaceTipPortShift = 20,
+    kFaceTipPort = 7u << kFaceTipPortShift,
 };
 struct FaceCode {
     TC_HD static uint32_t cp_mask(uint32_t c) { return c & 7u; }

@@ -1,6 +1,7 @@
 // cut_mesh.h - a cut from start to commit, the stages in order:
-//   edge_crossings -> snap_nodes -> face_cutinfo -> edge_cut_bits -> refine_mesh (counts,
-//   scans, new nodes, new faces) -> build_topology of the refined mesh ->
+//   edge_crossings -> snap_nodes -> tips_onto_border -> face_cutinfo ->
+//   edge_cut_bits -> refine_mesh (counts, scans, new nodes, new faces) ->
+//   build_topology of the refined mesh ->
 //   node_wedges (node mapping) -> final attributes -> flip_edges -> topology ->
 //   smooth_nodes -> constraint rebuild.
 // Everything stays in the backend's memory; only counts come back to the host
@@ -22,6 +23,7 @@
 #include "remesh/refine_mesh.h"
 #include "remesh/smooth_nodes.h"
 #include "remesh/snap_nodes.h"
+#include "remesh/tips_onto_border.h"
 #include "solver/build_constraints.h"
 #include "topology/build_topology.h"
 
@@ -139,6 +141,7 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, snap, c.edge_status.data(), c.edge_t.data());
     keep_off_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
     snap_beside_bent_nodes(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
+    tips_onto_border(ex, st, pos, segs, cp.face_margin_used(), snap, c.edge_status.data(), c.edge_t.data());
     ex.stamp(kCutCrossings);
     codes_from_crossings(ex, st, c.edge_status.data(), c.edge_t.data(), pos, segs, cp.face_margin_used(),
                          c.face_code.data(), c.face_bary.data(), c.edge_bits.data());

@@ -4,7 +4,7 @@
 // as a FaceCode (cut_codes.h). Then one thread per edge ORs the votes of its
 // two faces into the edge's cut bits.
 //
-// In:  #F by 3 faces, #F by 3 face edges, #E by 2 edges, #E status from
+// In:  #F by 3 faces, #F by 3 face edges, #E by 2 edges, #E by 2 edge faces, #E status from
 //      edge_crossings, #V positions, knife segments (tips, turns, rails).
 // Out: #F codes, #F by 3 barycentric coordinates of the face CutPoint.
 #pragma once
@@ -138,10 +138,12 @@ TC_HD TC_INLINE KnifeInFace knife_in_face(const vec3 P[3], const SegmentsView& s
 // the tip); k.ib is moved there. Where no point of the knife in the face is
 // that far inside, the crack ends at the port instead if that is an edge
 // CutPoint; a node port (the crack tip the knife goes on from, or a snapped
-// node) keeps the CutPoint pushed inwards, or the stroke would cut nothing.
+// node) keeps the CutPoint pushed inwards, or the stroke would cut nothing,
+// unless the stroke is fresh (below).
 // True if the crack ends at the port (then the face's code is the port's
 // with the AtPort bits).
-TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const SegmentsView& segs, float margin) {
+TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const SegmentsView& segs, float margin,
+                                      bool port_on_border) {
     float lo = 0.0f, hi = 1.0f;
     for (int i = 0; i < 3; ++i) {
         const float d = k.ib[i] - fp.pb[i], need = margin - fp.pb[i];
@@ -160,10 +162,23 @@ TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const
     // where no point is far enough inside, or where the one that is lies
     // within kTipNearPort of the port.
     const bool fresh = segs.start_vertex == kNone && segs.end_vertex == kNone;
-    const bool port_may_end = other_end_at_tip && (fp.cps != 0u || (fresh && (fp.nodes & ~fp.forced) != 0u));
+    // A snapped node may also be the tip where the knife's part in the face
+    // lies within `margin` of it: so near, the next stroke starts off the
+    // knife by less than a snap moves it, and a CutPoint pushed inwards
+    // would leave a spur with a sliver beside it.
+    const bool node_may_end = (fresh || !(lo <= hi)) && (fp.nodes & ~fp.forced) != 0u;
+    const bool port_may_end = other_end_at_tip && (fp.cps != 0u || node_may_end);
     float gap2 = 0.0f;
     for (int i = 0; i < 3; ++i) gap2 += (k.ib[i] - fp.pb[i]) * (k.ib[i] - fp.pb[i]) * hi * hi;
     if (port_may_end && (!(lo <= hi) || ((fp.cps != 0u || fresh) && gap2 < kTipNearPort * kTipNearPort))) return true;
+    // A fresh stroke that only grazes the cloth's border (it ends, or
+    // starts, within `margin` of where it crossed a border side, or on it)
+    // cuts nothing there: its CutPoint, pushed inwards, would make a sliver
+    // beside the border. Cutting nothing, the stroke is held and the next one
+    // goes on with it (Cloth::cut), so a drag that enters a hair at a time
+    // still cuts. (Inside the cloth the one-port crack is kept: the crack a
+    // loop closes onto starts so.)
+    if (!(lo <= hi) && fresh && !other_end_at_tip && port_on_border) return true;
     if (lo <= hi)
         for (int i = 0; i < 3; ++i) k.ib[i] = fp.pb[i] + (k.ib[i] - fp.pb[i]) * hi;
     return false;
@@ -205,21 +220,32 @@ TC_HD TC_INLINE uint32_t two_port_code(uint32_t cps, uint32_t nodes) {
 // leaves the knife by at most that distance, where the knife turns.
 constexpr float kTurnNearPort = 0.1f;
 
-TC_HD TC_INLINE bool turn_near_a_port(const FacePorts& fp, const KnifeInFace& k) {
+// The port nearest the knife's mean point in the face (its local id: 0-2 a
+// node, 3 + k the CutPoint of side k; 7 if none), and whether it lies within
+// kTurnNearPort of the face's longest side.
+TC_HD TC_INLINE bool turn_near_a_port(const FacePorts& fp, const KnifeInFace& k, uint32_t* nearest = nullptr) {
     const vec3 turn = fp.P[0] * k.ib[0] + fp.P[1] * k.ib[1] + fp.P[2] * k.ib[2];
     float longest2 = 0.0f, nearest2 = 1e30f;
+    uint32_t id = 7;
     for (uint32_t m = 0; m < 3; ++m) {
         const vec3 side = fp.P[(m + 2) % 3] - fp.P[(m + 1) % 3];
         longest2 = maxf(longest2, dot(side, side));
         if ((fp.cps >> m) & 1u) {
             const vec3 d = turn - (fp.P[(m + 1) % 3] * fp.cp_t[m] + fp.P[(m + 2) % 3] * (1.0f - fp.cp_t[m]));
-            nearest2 = minf(nearest2, dot(d, d));
+            if (dot(d, d) < nearest2) {
+                nearest2 = dot(d, d);
+                id = 3 + m;
+            }
         }
         if ((fp.nodes >> m) & 1u) {
             const vec3 d = turn - fp.P[m];
-            nearest2 = minf(nearest2, dot(d, d));
+            if (dot(d, d) < nearest2) {
+                nearest2 = dot(d, d);
+                id = m;
+            }
         }
     }
+    if (nearest) *nearest = id;
     return nearest2 < kTurnNearPort * kTurnNearPort * longest2;
 }
 
@@ -247,20 +273,35 @@ TC_HD TC_INLINE bool spur_near_its_node(const FacePorts& fp, const KnifeInFace& 
 
 template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
-                  const uint32_t* status, const float* param, const vec3* pos, SegmentsView segs, float margin,
-                  uint32_t* codes, float* bary) {
+                  const uint32_t* edge_faces, const uint32_t* status, const float* param, const vec3* pos,
+                  SegmentsView segs, float margin, uint32_t* codes, float* bary) {
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
         KnifeInFace k = knife_in_face(fp.P, segs);
         uint32_t code = fp.cps;
         float fb[3] = {0.0f, 0.0f, 0.0f};
-        if (fp.count == 1 && k.inner == 1 && k.tips && tip_ends_at_port(fp, k, segs, margin)) {
+        // the face's port lies on a border side (or is a node a crossing of
+        // one snapped to)
+        bool port_on_border = false;
+        for (uint32_t j = 0; j < 3; ++j) {
+            const uint32_t e = face_edges[3 * f + j];
+            port_on_border |= edge_faces[2 * e + 1] == kNone && status[e] != kEdgeUncut;
+        }
+        if (fp.count == 1 && k.inner == 1 && k.tips && tip_ends_at_port(fp, k, segs, margin, port_on_border)) {
             codes[f] = fp.cps | (fp.nodes << 4) | (k.tips << 2);  // the AtPort bits
             bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
             return;
         }
-        const bool straight = (fp.count == 2 && k.inner == 1 && !k.tips && turn_near_a_port(fp, k)) ||
+        // A tip with two ports that lies near one of them: the knife ended a
+        // hair short of a side (or of a border side it was taken through to,
+        // tips_onto_border.h) or by a node it snapped to. The cut runs
+        // straight between the ports, and that port is the crack's tip (the
+        // AtPort bits and kFaceTipPort).
+        uint32_t tip_port = 7;
+        const bool tip_through = fp.count == 2 && k.inner == 1 && k.tips && turn_near_a_port(fp, k, &tip_port);
+        if (tip_through) code |= (k.tips << 2) | ((1u + tip_port) << kFaceTipPortShift);
+        const bool straight = (fp.count == 2 && k.inner == 1 && !k.tips && turn_near_a_port(fp, k)) || tip_through ||
                               spur_near_its_node(fp, k);
         if (fp.count >= 1 && ((k.inner > 0 && !straight) || fp.count >= 3)) {
             code |= 8u | (fp.nodes << 4);
@@ -312,7 +353,8 @@ template <class Ex>
 void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_status, const float* edge_t,
                           const vec3* pos, SegmentsView segs, float margin, uint32_t* code, float* face_bary,
                           uint32_t* edge_bits) {
-    face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(), edge_status,
+    face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(),
+                 st.topo.edge_faces.data(), edge_status,
                  edge_t, pos, segs, margin, code, face_bary);
     edge_cut_bits(ex, st.topo.edge_count, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(),
                   st.topo.face_edges.data(), code, edge_bits);

@@ -135,12 +135,16 @@ void refine_crack_tips(Ex& ex, const ClothState& st, const CutInfo& ci, const Re
     ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
         const uint32_t c = code[f];
         if (c & (kFaceTipStartAtPort | kFaceTipEndAtPort)) {
-            // the tip is the face's one port: an edge CutPoint or a node
+            // the tip is the face's one port (an edge CutPoint or a node), or
+            // the one kFaceTipPort names
             uint32_t i = kNone;
             for (uint32_t k = 0; k < 3; ++k) {
                 if ((FaceCode::cp_mask(c) >> k) & 1u) i = V + edge_cp[face_edges[3 * f + k]];
                 if ((FaceCode::node_ports(c) >> k) & 1u) i = faces[3 * f + k];
             }
+            const uint32_t named = (c & kFaceTipPort) >> kFaceTipPortShift;
+            if (named >= 4) i = V + edge_cp[face_edges[3 * f + named - 4]];
+            else if (named >= 1) i = faces[3 * f + named - 1];
             if (c & kFaceTipStartAtPort) atomic_min(tips_out, i);
             if (c & kFaceTipEndAtPort) atomic_min(tips_out + 1, i);
             return;
