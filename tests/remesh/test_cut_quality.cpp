@@ -1,7 +1,8 @@
 // test_cut_quality.cpp - the shape of the faces cuts make: the smallest angle
 // of any face (in the rest shape, measured here in double precision) after a
-// straight cut, a path cut in strokes, a wave cut in random strokes and six
-// crossing cuts, on the scene meshes and a jittered grid, after every stroke.
+// straight cut, a path cut in strokes, a wave cut in random and in even strokes
+// (ending by and on the border) and six crossing cuts, on the scene meshes and a
+// jittered grid, after every stroke.
 // The floors are the figures docs/cutting.md states: 12 degrees for a whole
 // straight cut, 10 for everything else (the meshes' own are 15 to 22).
 #include <cstdio>
@@ -105,7 +106,8 @@ TEST(CutQuality, AStraightCutMakesNoFaceBelowTwelveDegrees) {
 TEST(CutQuality, AStraightPathInStrokesKeepsItsFloor) {
     const std::vector<vec3> path = {{-0.1f, 0.55f, 0}, {1.1f, 0.55f, 0}};
     for (const Mesh& x : quality_meshes())
-        for (uint32_t n : {7u, 30u})
+        // (in 120 strokes one ends exactly on the border and the next starts there)
+        for (uint32_t n : {7u, 30u, 120u})
             EXPECT_GE(cut_strokes(x.m, split_path(path, n), 2, x.name + ", " + std::to_string(n) + " strokes"), 10.0)
                 << x.name;
 }
@@ -120,6 +122,23 @@ TEST(CutQuality, AWaveInRandomStrokesKeepsItsFloor) {
     for (const Mesh& x : quality_meshes()) {
         double off = 0;
         EXPECT_GE(cut_strokes(x.m, split_path(path, 20, &rng), 2, x.name + ", wave in 20 strokes", &off), 10.0) << x.name;
+        std::printf("  the boundary within %.3f mean edges of the knife\n", off);
+        EXPECT_LE(off, 0.15) << x.name << ": the boundary strays from the knife";
+    }
+}
+
+// A drag's strokes end a hair short of the border, on it, and just past
+// it: the wave in 64 even strokes ends its 58th 0.0007 inside the right
+// border and starts the 59th there.
+TEST(CutQuality, AWaveInEvenStrokesKeepsItsFloorAtTheBorder) {
+    std::vector<vec3> path;
+    for (int i = 0; i <= 24; ++i) {
+        const float x = -0.1f + 1.2f * i / 24.0f;
+        path.push_back(vec3{x, 0.5f + 0.15f * std::sin(6.0f * x), 0});
+    }
+    for (const Mesh& x : quality_meshes()) {
+        double off = 0;
+        EXPECT_GE(cut_strokes(x.m, split_path(path, 64), 2, x.name + ", wave in 64 strokes", &off), 10.0) << x.name;
         std::printf("  the boundary within %.3f mean edges of the knife\n", off);
         EXPECT_LE(off, 0.15) << x.name << ": the boundary strays from the knife";
     }
