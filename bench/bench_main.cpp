@@ -107,10 +107,10 @@ struct Bench {
         return c;
     }
 
-    // The solve's time; a tethers' rebuild (after a cut) is added to tethers.
     // host waits of the steps timed since the scene began (step_waits.clear())
     std::vector<double> step_waits;
 
+    // The solve's time; a tethers' rebuild (after a cut) is added to tethers.
     double timed_step(tc::Cloth& c, std::vector<double>& launches, std::vector<double>* tethers = nullptr) {
         const tc::BackendStats s0 = be->stats();
         c.step(1.0f / 60.0f);

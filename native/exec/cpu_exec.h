@@ -127,40 +127,6 @@ public:
         return scan(in, out, n);
     }
 
-private:
-    uint32_t scan(const uint32_t* in, uint32_t* out, uint32_t n) {
-        if (n == 0) return 0;
-        launches_ += 2;
-        const int chunks = (threads_ > 1 && n >= 65536) ? threads_ : 1;
-        std::vector<uint64_t> sums(chunks + 1, 0);
-        auto range = [&](int c, uint32_t& b, uint32_t& e) {
-            b = static_cast<uint32_t>(uint64_t(n) * c / chunks);
-            e = static_cast<uint32_t>(uint64_t(n) * (c + 1) / chunks);
-        };
-        run_chunks(chunks, [&](int c) {
-            uint32_t b, e;
-            range(c, b, e);
-            uint64_t s = 0;
-            for (uint32_t i = b; i < e; ++i) s += in[i];
-            sums[c + 1] = s;
-        });
-        for (int c = 0; c < chunks; ++c) sums[c + 1] += sums[c];
-        if (sums[chunks] > 0xffffffffull) fail(Status::out_of_memory, "element count overflows 32 bits");
-        run_chunks(chunks, [&](int c) {
-            uint32_t b, e;
-            range(c, b, e);
-            uint32_t s = static_cast<uint32_t>(sums[c]);
-            for (uint32_t i = b; i < e; ++i) {
-                const uint32_t v = in[i];
-                out[i] = s;
-                s += v;
-            }
-        });
-        return static_cast<uint32_t>(sums[chunks]);
-    }
-
-public:
-
     uint32_t reduce_max(const uint32_t* in, uint32_t n) {
         if (n == 0) return 0;
         mem_.count_wait();
@@ -196,6 +162,37 @@ public:
     double seconds(int a, int b) { return std::chrono::duration<double>(stamps_[b] - stamps_[a]).count(); }
 
 private:
+    // exclusive_scan without counting a wait: the body of both scans
+    uint32_t scan(const uint32_t* in, uint32_t* out, uint32_t n) {
+        if (n == 0) return 0;
+        launches_ += 2;
+        const int chunks = (threads_ > 1 && n >= 65536) ? threads_ : 1;
+        std::vector<uint64_t> sums(chunks + 1, 0);
+        auto range = [&](int c, uint32_t& b, uint32_t& e) {
+            b = static_cast<uint32_t>(uint64_t(n) * c / chunks);
+            e = static_cast<uint32_t>(uint64_t(n) * (c + 1) / chunks);
+        };
+        run_chunks(chunks, [&](int c) {
+            uint32_t b, e;
+            range(c, b, e);
+            uint64_t s = 0;
+            for (uint32_t i = b; i < e; ++i) s += in[i];
+            sums[c + 1] = s;
+        });
+        for (int c = 0; c < chunks; ++c) sums[c + 1] += sums[c];
+        if (sums[chunks] > 0xffffffffull) fail(Status::out_of_memory, "element count overflows 32 bits");
+        run_chunks(chunks, [&](int c) {
+            uint32_t b, e;
+            range(c, b, e);
+            uint32_t s = static_cast<uint32_t>(sums[c]);
+            for (uint32_t i = b; i < e; ++i) {
+                const uint32_t v = in[i];
+                out[i] = s;
+                s += v;
+            }
+        });
+        return static_cast<uint32_t>(sums[chunks]);
+    }
 
     int threads_;
     uint64_t launches_ = 0;

@@ -285,12 +285,15 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
         float fb[3] = {0.0f, 0.0f, 0.0f};
         // the face's port lies on a border side (or is a node a crossing of
         // one snapped to)
-        bool port_on_border = false;
-        for (uint32_t j = 0; j < 3; ++j) {
-            const uint32_t e = face_edges[3 * f + j];
-            port_on_border |= edge_faces[2 * e + 1] == kNone && status[e] != kEdgeUncut;
-        }
-        if (fp.count == 1 && k.inner == 1 && k.tips && tip_ends_at_port(fp, k, segs, margin, port_on_border)) {
+        auto port_on_border = [&]() {
+            bool on = false;
+            for (uint32_t j = 0; j < 3; ++j) {
+                const uint32_t e = face_edges[3 * f + j];
+                on |= edge_faces[2 * e + 1] == kNone && status[e] != kEdgeUncut;
+            }
+            return on;
+        };
+        if (fp.count == 1 && k.inner == 1 && k.tips && tip_ends_at_port(fp, k, segs, margin, port_on_border())) {
             codes[f] = fp.cps | (fp.nodes << 4) | (k.tips << 2);  // the AtPort bits
             bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
             return;
@@ -301,10 +304,9 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
         // straight between the ports, and that port is the crack's tip (the
         // AtPort bits and kFaceTipPort).
         uint32_t tip_port = 7;
-        const bool tip_through = fp.count == 2 && k.inner == 1 && k.tips && turn_near_a_port(fp, k, &tip_port);
-        if (tip_through) code |= (k.tips << 2) | ((1u + tip_port) << kFaceTipPortShift);
-        const bool straight = (fp.count == 2 && k.inner == 1 && !k.tips && turn_near_a_port(fp, k)) || tip_through ||
-                              spur_near_its_node(fp, k);
+        const bool two_port_straight = fp.count == 2 && k.inner == 1 && turn_near_a_port(fp, k, &tip_port);
+        if (two_port_straight && k.tips) code |= (k.tips << 2) | ((1u + tip_port) << kFaceTipPortShift);
+        const bool straight = two_port_straight || spur_near_its_node(fp, k);
         if (fp.count >= 1 && ((k.inner > 0 && !straight) || fp.count >= 3)) {
             code |= 8u | (fp.nodes << 4);
             face_cutpoint(fp, k, margin, fb);
