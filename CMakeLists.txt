@@ -79,9 +79,10 @@ set(TC_NATIVE_SOURCES
   capi/src/api_desc.cpp
   capi/src/api_cloth.cpp
   capi/src/api_cut.cpp
-  capi/src/api_heat.cpp)
+  capi/src/api_heat.cpp
+  capi/src/api_render.cpp)
 if(TC_HAVE_CUDA)
-  list(APPEND TC_NATIVE_SOURCES native/backends/backend_cuda.cu)
+  list(APPEND TC_NATIVE_SOURCES native/backends/backend_cuda.cu native/backends/render_targets_cuda.cu)
 else()
   list(APPEND TC_NATIVE_SOURCES native/backends/backend_none.cpp)
 endif()

@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 5
+#define TC_VERSION_MINOR 6
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -371,6 +371,79 @@ TC_API void tc_mapped_buffers_init(tc_mapped_buffers* buffers, uint32_t struct_s
  * destroys it: call it again every frame, after the step. The memory is the
  * library's: never free or write it. Since 1.5. */
 TC_API tc_status tc_cloth_map_buffers(tc_cloth* cloth, tc_mapped_buffers* out);
+
+/* -------------------------------------------------------- render targets */
+
+/* A renderer's own vertex buffer that the cloth writes its world positions
+ * and normals into, GPU to GPU with no copy through host memory: registered
+ * once, then written by every tc_cloth_step and every tc_cloth_cut that
+ * changes the cloth (and by tc_cloth_write_render_targets). CUDA backend
+ * only (TC_ERROR_BACKEND_UNAVAILABLE on the CPU backend, whose
+ * tc_cloth_map_buffers pointers are host memory to upload from). Since 1.6.
+ *
+ * Vertex i's position (3 floats) goes to byte i * stride_bytes +
+ * positions_offset_bytes of the buffer and its normal to i * stride_bytes +
+ * normals_offset_bytes; an offset of TC_RENDER_NO_ATTRIBUTE leaves that
+ * attribute out, and other bytes of the buffer (uvs, colours) are never
+ * written. The default layout is Unity's and most engines': position then
+ * normal, interleaved, 24 bytes a vertex. The first capacity_vertices
+ * vertices are written; after a cut or tear the cloth may have more: compare
+ * tc_cloth_counts with it when tc_cloth_topology_version changes, and add a
+ * bigger target (then remove the old one).
+ *
+ * Ordering with the graphics API:
+ * - OpenGL: the buffer is mapped to CUDA for the writes and unmapped after
+ *   them, on the cloth's stream, so GL commands issued after the call see
+ *   them. The buffer's GL context (or one sharing objects with it) must be
+ *   current on the calling thread in tc_cloth_add_render_target and in every
+ *   later call that writes or removes the target, tc_cloth_destroy and
+ *   tc_context_destroy included.
+ * - Vulkan and D3D12 memory: the writes have finished when the call returns
+ *   (the library waits for its stream), so a queue submission made after it
+ *   reads them; the graphics API must not use the buffer during the call. */
+typedef enum tc_render_target_kind {
+    TC_RENDER_TARGET_GL_BUFFER = 1,      /* an OpenGL buffer object: gl_buffer */
+    TC_RENDER_TARGET_OPAQUE_FD = 2,      /* memory exported as an opaque POSIX file descriptor: memory_fd
+                                          * (Vulkan: vkGetMemoryFdKHR with
+                                          * VK_EXTERNAL_MEMORY_HANDLE_TYPE_OPAQUE_FD_BIT) */
+    TC_RENDER_TARGET_OPAQUE_WIN32 = 3,   /* Vulkan memory as an opaque Win32 handle: memory_win32_handle */
+    TC_RENDER_TARGET_D3D12_RESOURCE = 4  /* a D3D12 committed resource's shared NT handle
+                                          * (ID3D12Device::CreateSharedHandle): memory_win32_handle */
+} tc_render_target_kind;
+#define TC_RENDER_NO_ATTRIBUTE 0xFFFFFFFFu
+
+/* Set struct_size with tc_render_target_desc_init. */
+typedef struct tc_render_target_desc {
+    uint32_t struct_size;
+    uint32_t kind;                   /* a tc_render_target_kind; default TC_RENDER_TARGET_GL_BUFFER */
+    uint32_t gl_buffer;              /* GL_BUFFER: the buffer object's name (a GLuint) */
+    int32_t memory_fd;               /* OPAQUE_FD: the library owns the descriptor once the call succeeds
+                                      * (it is closed with the target); on failure it stays the caller's */
+    void* memory_win32_handle;       /* OPAQUE_WIN32, D3D12_RESOURCE: the handle stays the caller's */
+    uint64_t memory_size;            /* external memory: bytes of the whole allocation
+                                      * (VkMemoryAllocateInfo::allocationSize) */
+    uint64_t memory_offset;          /* external memory: where the buffer starts in it (vkBindBufferMemory's offset) */
+    uint32_t dedicated;              /* external memory: 1 if a dedicated allocation (always so for D3D12) */
+    uint32_t capacity_vertices;      /* vertices the buffer holds, >= 1 */
+    uint32_t stride_bytes;           /* between vertices; 0: the attributes packed (12 or 24); default 24 */
+    uint32_t positions_offset_bytes; /* default 0 */
+    uint32_t normals_offset_bytes;   /* default 12 */
+} tc_render_target_desc;
+TC_API void tc_render_target_desc_init(tc_render_target_desc* desc, uint32_t struct_size);
+/* Registers (OpenGL) or imports (external memory) the buffer and writes the
+ * cloth into it at once; *out_target receives its id, for
+ * tc_cloth_remove_render_target. A buffer smaller than the layout needs is
+ * TC_ERROR_CAPACITY_TOO_SMALL; a registration or import that CUDA refuses is
+ * TC_ERROR_DEVICE with CUDA's reason in tc_last_error(). Nothing is kept on
+ * failure. Since 1.6. */
+TC_API tc_status tc_cloth_add_render_target(tc_cloth* cloth, const tc_render_target_desc* desc,
+                                            uint32_t* out_target);
+/* Unregisters the buffer (the host's buffer itself is untouched); an id not
+ * added to this cloth is TC_ERROR_OUT_OF_RANGE. Since 1.6. */
+TC_API tc_status tc_cloth_remove_render_target(tc_cloth* cloth, uint32_t target);
+/* Writes every render target now, as a step does: after pins, pulls or
+ * set_* calls that a paused host wants shown. Since 1.6. */
+TC_API tc_status tc_cloth_write_render_targets(tc_cloth* cloth);
 
 /* Either output may be NULL, not both. */
 TC_API tc_status tc_cloth_counts(const tc_cloth* cloth, uint32_t* out_vertex_count_or_null,

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "backends/render_targets.h"
 #include "core/host_mesh.h"
 #include "core/math.h"
 #include "core/params.h"
@@ -106,6 +107,13 @@ public:
     // where they and the indices lie; no wait (on CUDA the writes are queued
     // on the cloth's stream). Valid until the next call that changes the cloth.
     virtual MappedBuffers map_buffers() = 0;
+    // A renderer's buffer that every step and cut then writes the world
+    // positions and normals into (backends/render_targets.h; CUDA only):
+    // written once on adding; returns its id. Removing an id not added is
+    // Status::out_of_range.
+    virtual uint32_t add_render_target(const RenderTargetDesc& d) = 0;
+    virtual void remove_render_target(uint32_t id) = 0;
+    virtual void write_render_targets() = 0;
 
     // Cuts along the knife's surface, against the current shape or the rest
     // shape; all or nothing. Returns the number of faces cut.

@@ -143,6 +143,7 @@ public:
             step_seconds_ = ex_.seconds(kStepBegin, kStepEnd);
             if (heat_on_) heat(dt, undo);
             if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt, undo);
+            write_render_targets();
         } catch (...) {
             roll_back(undo);
             throw;
@@ -397,6 +398,64 @@ public:
         }
         return m;
     }
+    uint32_t add_render_target(const RenderTargetDesc& d) override {
+        if constexpr (Ex::is_device) {
+            if (!targets_) targets_ = make_cuda_render_targets(ex_.device(), static_cast<void*>(ex_.stream()));
+            const uint32_t id = targets_->add(d);
+            try {
+                write_render_targets();  // the buffer holds the cloth from now on
+            } catch (...) {
+                targets_->remove(id);
+                throw;
+            }
+            return id;
+        } else {
+            (void)d;
+            fail(Status::backend_unavailable,
+                 "tc_cloth_add_render_target: render targets need the CUDA backend; on the CPU backend "
+                 "tc_cloth_map_buffers gives host pointers to upload from");
+        }
+    }
+    void remove_render_target(uint32_t id) override {
+        if (!targets_) fail(Status::out_of_range, "tc_cloth_remove_render_target: the cloth has no render targets");
+        targets_->remove(id);
+    }
+    // World positions and normals into every target, as many vertices as
+    // each holds. GL targets are unmapped after the writes, on the stream;
+    // external memory has no such order, so the host waits for the writes.
+    void write_render_targets() override {
+        if (!targets_ || targets_->empty()) return;
+        const uint32_t V = st_.vertex_count;
+        if (render_n_.size() != V) render_n_ = Array<vec3>(ex_.memory(), V);
+        vertex_normals(ex_, st_, render_n_.data());
+        const vec3* x = st_.x.data();
+        const vec3* nrm = render_n_.data();
+        const vec3 anchor = anchor_;
+        const std::vector<RenderTargetView> views = targets_->map();
+        try {
+            for (const RenderTargetView& t : views)
+                ex_.for_each(V < t.capacity ? V : t.capacity, [=] TC_HD(uint32_t i) {
+                    uint8_t* vertex = t.base + size_t(i) * t.stride;
+                    if (t.positions_offset != kNoAttribute) {
+                        const vec3 w = x[i] + anchor;
+                        float* q = reinterpret_cast<float*>(vertex + t.positions_offset);
+                        q[0] = w.x, q[1] = w.y, q[2] = w.z;
+                    }
+                    if (t.normals_offset != kNoAttribute) {
+                        float* q = reinterpret_cast<float*>(vertex + t.normals_offset);
+                        q[0] = nrm[i].x, q[1] = nrm[i].y, q[2] = nrm[i].z;
+                    }
+                });
+        } catch (...) {
+            try {
+                targets_->unmap();
+            } catch (...) {
+            }
+            throw;
+        }
+        targets_->unmap();
+        if (targets_->has_external()) ex_.sync();
+    }
     void read_uvs(vec2* out) const override { st_.uv.download(out, st_.vertex_count); }
     void read_indices(uint32_t* out) const override { st_.faces.download(out, 3 * size_t(st_.face_count)); }
     void read_mesh(vec3* x, vec3* normals, vec2* uv, uint32_t* indices) override {
@@ -485,6 +544,11 @@ public:
         faces_cut_total_ += r.faces_cut;
         ++version_;
         tethers_cut(kept_ids);
+        try {
+            write_render_targets();
+        } catch (const Error& e) {
+            fail(e.status(), std::string("the cut was made, but writing the render targets failed: ") + e.what());
+        }
         return r.faces_cut;
     }
     const CutTimings& last_cut_timings() const override { return timings_; }
@@ -675,6 +739,8 @@ private:
     float rest_diagonal_;        // the rest shape's bounding-box diagonal at creation
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
     Array<vec3> mapped_x_, mapped_n_;  // map_buffers' world positions and normals
+    Array<vec3> render_n_;             // the normals written into the render targets
+    std::unique_ptr<RenderTargets> targets_;
     vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused
 };
 

@@ -19,6 +19,7 @@ add_executable(capi_tests
   test_heat.cpp
   test_readback.cpp
   test_mapped_buffers.cpp
+  test_render_targets.cpp
   test_cut.cpp
   test_regressions.cpp
   test_extremes.cpp)
