@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# A short GPU check for a machine held only a few minutes: builds the native
-# and cut suites and the bench for this GPU, runs both suites on the CUDA
-# backend (with the CPU-against-GPU parity tests) and a shortened benchmark.
-# scripts/gpu_validate.sh is the full run.
+# A GPU check for a machine held only a few minutes: builds the native, cut,
+# C API and interop suites and the bench for this GPU, runs every suite on
+# the CUDA backend (the CPU-against-GPU parity tests among them), the render
+# targets through EGL and Vulkan, a shortened benchmark and a soak. At most
+# eight files under $OUT (the summary first). scripts/gpu_validate.sh is the
+# full run, with compute-sanitizer and the CPU pass.
+#
+#   OUT=gpu-out scripts/gpu_quick.sh
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-gpu-out}
@@ -11,18 +15,56 @@ DEPS=${TC_DEPS_DIR:-$PWD/.deps}
 SCENES=${TC_SCENES_DIR:-$DEPS/scenes}
 BUILD=${BUILD_DIR:-build-gpu}
 s=$OUT/summary.txt
-nvidia-smi --query-gpu=name,driver_version --format=csv,noheader > "$s" 2>&1
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DTC_WITH_CUDA=ON -DTC_CUDA_ARCHITECTURES=native \
-  -DTC_DEPS_DIR="$DEPS" -DTC_SCENES_DIR="$SCENES" -DTC_BUILD_PYTHON=OFF >"$OUT/build.txt" 2>&1 &&
-  cmake --build "$BUILD" -j "$(nproc)" --target remesh_tests native_tests tearcloth_bench >>"$OUT/build.txt" 2>&1 ||
-  { echo "BUILD FAILED" >>"$s"; grep -E "error" -A3 "$OUT/build.txt" | head -40 >>"$s"; exit 1; }
-echo "built" >>"$s"
-export TC_SCENES_DIR=$SCENES TC_TEST_BACKEND=cuda
-"$BUILD/tests/remesh/remesh_tests" --gtest_filter='CutParity*:FacePatterns*:CutBasic*:CutProperties*' >"$OUT/remesh_cuda.txt" 2>&1
-echo "remesh_tests (cuda): exit $? $(grep -E '^\[  (PASSED|FAILED)' "$OUT/remesh_cuda.txt" | tr '\n' ' ')" >>"$s"
-"$BUILD/tests/native/native_tests" --gtest_filter='BackendParity*:ConnectedPieces*:Topology*:SolverPhysics.Hanging*:SolverPhysics.Divergence*' >"$OUT/native_cuda.txt" 2>&1
-echo "native_tests (cuda): exit $? $(grep -E '^\[  (PASSED|FAILED)' "$OUT/native_cuda.txt" | tr '\n' ' ')" >>"$s"
-"$BUILD/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 --sweep-max 1000000 --scenes "$SCENES" \
-  --json "$OUT/bench_cuda.json" >"$OUT/bench.txt" 2>&1
-echo "bench: exit $?" >>"$s"
-cat "$s"
+note() { echo "$*" >>"$s"; }
+: >"$s"
+note "commit ${TC_COMMIT:-$(git rev-parse --short HEAD 2>/dev/null || echo unknown)}"
+nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader >>"$s" 2>&1
+# the GL and Vulkan loaders, where the image has only the driver (.deps/gfx/debs
+# from scripts/prepare_device_deps.sh)
+if ! ldconfig -p | grep -q libvulkan.so.1 || ! ldconfig -p | grep -q libEGL.so.1; then
+  for f in "$DEPS"/gfx/debs/lib{vulkan1,egl1,glvnd0,opengl0,gl1,glx0,gles2}_*.deb; do
+    [ -f "$f" ] && dpkg -x "$f" /
+  done
+  ldconfig
+fi
+for f in /usr/local/nvidia/share/vulkan/icd.d/nvidia_icd.json /usr/share/vulkan/icd.d/nvidia_icd.json; do
+  [ -f "$f" ] && { export VK_DRIVER_FILES=${VK_DRIVER_FILES:-$f}; break; }
+done
+for f in /usr/local/nvidia/share/glvnd/egl_vendor.d/10_nvidia.json /usr/share/glvnd/egl_vendor.d/10_nvidia.json; do
+  [ -f "$f" ] && { export __EGL_VENDOR_LIBRARY_FILENAMES=${__EGL_VENDOR_LIBRARY_FILENAMES:-$f}; break; }
+done
+note "vulkan icd: ${VK_DRIVER_FILES:-none found}; egl vendor: ${__EGL_VENDOR_LIBRARY_FILENAMES:-none found}"
+
+t=$(date +%s)
+log=$(mktemp)
+if ! { cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DTC_WITH_CUDA=ON -DTC_CUDA_ARCHITECTURES=native \
+         -DTC_DEPS_DIR="$DEPS" -DTC_SCENES_DIR="$SCENES" -DTC_BUILD_PYTHON=OFF -DTC_BUILD_CSHARP=OFF &&
+       cmake --build "$BUILD" -j "$(nproc)" --target native_tests remesh_tests capi_tests interop_tests \
+         tearcloth_bench tearcloth_soak; } >"$log" 2>&1; then
+  note "BUILD FAILED"
+  grep -E "error|Error" -A3 "$log" | head -60 >>"$s"
+  exit 1
+fi
+note "build: $(( $(date +%s) - t )) s"
+export TC_SCENES_DIR=$SCENES
+status=0
+run() {  # name seconds command...
+  local name=$1 limit=$2
+  shift 2
+  local t0=$(date +%s)
+  timeout "$limit" "$@" >"$OUT/$name.txt" 2>&1
+  local rc=$?
+  [ $rc = 0 ] || status=1
+  note "$name: exit $rc in $(( $(date +%s) - t0 )) s: $(grep -E '^\[  (PASSED|FAILED)|^test cases|^All tests|SKIPPED:' "$OUT/$name.txt" | sort -u | tr '\n' ' ')"
+  grep -E '^\[  FAILED  \]|^[^ ].*FAILED:' "$OUT/$name.txt" | head -20 >>"$s"
+}
+TC_TEST_BACKEND=cuda run capi ${CAPI_LIMIT:-150} "$BUILD/tests/capi/capi_tests"
+TC_TEST_BACKEND=cuda run interop 60 "$BUILD/tests/interop/interop_tests"
+TC_TEST_BACKEND=cuda run remesh ${REMESH_LIMIT:-240} "$BUILD/tests/remesh/remesh_tests"
+TC_TEST_BACKEND=cuda run native ${NATIVE_LIMIT:-150} "$BUILD/tests/native/native_tests"
+run bench ${BENCH_LIMIT:-200} "$BUILD/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 \
+  --sweep-max 1000000 --scenes "$SCENES" --json "$OUT/bench_cuda.json"
+run soak 90 "$BUILD/bench/tearcloth_soak" --backend cuda --scene "$SCENES/cloth_9022.obj" --frames 2000
+note "soak: $(tail -3 "$OUT/soak.txt" | tr '\n' ' ')"
+note "== done, status $status"
+exit $status
