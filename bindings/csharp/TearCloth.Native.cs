@@ -1,4 +1,4 @@
-// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.5)
+// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.6)
 // as P/Invoke declarations and blittable structs, one to one with the header.
 //
 // Everything here is blittable: handles are IntPtr, buffers are raw
@@ -232,6 +232,69 @@ namespace TearCloth
         public uint TopologyVersion;
     }
 
+    /// <summary>tc_render_target_kind: what a RenderTargetDesc names.</summary>
+    public enum RenderTargetKind : uint
+    {
+        GLBuffer = 1,        // an OpenGL buffer object
+        OpaqueFd = 2,        // memory exported as an opaque POSIX file descriptor (Vulkan)
+        OpaqueWin32 = 3,     // Vulkan memory as an opaque Win32 handle
+        D3D12Resource = 4,   // a D3D12 committed resource's shared NT handle
+    }
+
+    /// <summary>tc_render_target_desc: a renderer's vertex buffer that every step and cut
+    /// writes world positions and normals into, on the GPU (CUDA backend only). Fill it
+    /// with RenderTargetDesc.Default or one of the For* makers.</summary>
+    [StructLayout(LayoutKind.Sequential)]
+    public struct RenderTargetDesc
+    {
+        public const uint NoAttribute = 0xFFFFFFFFu;  // TC_RENDER_NO_ATTRIBUTE
+
+        public uint StructSize;
+        public RenderTargetKind Kind;
+        public uint GLBuffer;
+        public int MemoryFd;
+        public IntPtr MemoryWin32Handle;
+        public ulong MemorySize;
+        public ulong MemoryOffset;
+        public uint Dedicated;
+        public uint CapacityVertices;
+        public uint StrideBytes;
+        public uint PositionsOffsetBytes;
+        public uint NormalsOffsetBytes;
+
+        /// <summary>The library's defaults: position then normal, interleaved, 24 bytes a vertex.</summary>
+        public static unsafe RenderTargetDesc Default
+        {
+            get
+            {
+                var d = new RenderTargetDesc();
+                Native.tc_render_target_desc_init(ref d, (uint)sizeof(RenderTargetDesc));
+                return d;
+            }
+        }
+        /// <summary>An OpenGL buffer object (its GL context current on the calling thread).</summary>
+        public static RenderTargetDesc ForGLBuffer(uint buffer, uint capacityVertices)
+        {
+            var d = Default;
+            d.Kind = RenderTargetKind.GLBuffer;
+            d.GLBuffer = buffer;
+            d.CapacityVertices = capacityVertices;
+            return d;
+        }
+        /// <summary>Vulkan memory exported as an opaque file descriptor, which the library owns
+        /// once the call succeeds.</summary>
+        public static RenderTargetDesc ForMemoryFd(int fd, ulong memorySize, ulong memoryOffset, uint capacityVertices)
+        {
+            var d = Default;
+            d.Kind = RenderTargetKind.OpaqueFd;
+            d.MemoryFd = fd;
+            d.MemorySize = memorySize;
+            d.MemoryOffset = memoryOffset;
+            d.CapacityVertices = capacityVertices;
+            return d;
+        }
+    }
+
     /// <summary>The C API, one declaration per function of tearcloth.h.</summary>
     public static unsafe class Native
     {
@@ -430,5 +493,18 @@ namespace TearCloth
         // since 1.5
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern Status tc_cloth_read_new_pieces(IntPtr cloth, uint* outIds, uint capacity, out uint count);
+
+        // since 1.6
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern void tc_render_target_desc_init(ref RenderTargetDesc desc, uint structSize);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_cloth_add_render_target(IntPtr cloth, ref RenderTargetDesc desc, out uint target);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_cloth_remove_render_target(IntPtr cloth, uint target);
+
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_cloth_write_render_targets(IntPtr cloth);
     }
 }

@@ -714,6 +714,33 @@ namespace TearCloth
             }
         }
 
+        /// <summary>Registers a renderer's vertex buffer (an OpenGL buffer, or Vulkan or D3D12
+        /// memory) that every step and cut then writes the world positions and normals into,
+        /// GPU to GPU; writes it once now and returns its id. CUDA backend only: the CPU
+        /// backend throws BackendUnavailable (upload from MapBuffers there).</summary>
+        public uint AddRenderTarget(RenderTargetDesc desc)
+        {
+            using (var l = Acquire())
+            {
+                uint id;
+                desc.StructSize = (uint)sizeof(RenderTargetDesc);
+                Check.Ok(Native.tc_cloth_add_render_target(l.Raw, ref desc, out id));
+                return id;
+            }
+        }
+
+        /// <summary>Unregisters a render target (the buffer itself is the renderer's).</summary>
+        public void RemoveRenderTarget(uint target)
+        {
+            using (var l = Acquire()) Check.Ok(Native.tc_cloth_remove_render_target(l.Raw, target));
+        }
+
+        /// <summary>Writes every render target now, as a step does.</summary>
+        public void WriteRenderTargets()
+        {
+            using (var l = Acquire()) Check.Ok(Native.tc_cloth_write_render_targets(l.Raw));
+        }
+
         /// <summary>The ids (as ReadPieceIds numbers them now) of the pieces that came off
         /// since the last call, ascending, into ids; returns how many. Of the parts of a split
         /// piece, the one with the most vertices stays the piece it was. Throws

@@ -1093,6 +1093,34 @@ static unsafe class TestTearCloth
         }
     }
 
+    static void TestRenderTargets()
+    {
+        RenderTargetDesc d = RenderTargetDesc.Default;
+        Check(d.StructSize == (uint)sizeof(RenderTargetDesc) && sizeof(RenderTargetDesc) == 64,
+              "RenderTargetDesc is " + sizeof(RenderTargetDesc) + " bytes");
+        Check(d.Kind == RenderTargetKind.GLBuffer && d.MemoryFd == -1 && d.StrideBytes == 24 &&
+              d.PositionsOffsetBytes == 0 && d.NormalsOffsetBytes == 12 && d.CapacityVertices == 0,
+              "RenderTargetDesc defaults: interleaved position and normal");
+        using (var ctx = NewContext())
+        using (var c = Cloth.CreateGrid(ctx, Wall(6)))
+        {
+            RenderTargetDesc none = RenderTargetDesc.ForGLBuffer(5, (uint)c.VertexCount);
+            none.PositionsOffsetBytes = RenderTargetDesc.NoAttribute;
+            none.NormalsOffsetBytes = RenderTargetDesc.NoAttribute;
+            ThrowsStatus(Status.InvalidArgument, "neither", () => c.AddRenderTarget(none), "a target of no attribute");
+            ThrowsStatus(Status.OutOfRange, "render target", () => c.RemoveRenderTarget(1), "removing no target");
+            c.WriteRenderTargets();  // none: nothing to do
+            RenderTargetDesc gl = RenderTargetDesc.ForGLBuffer(5, (uint)c.VertexCount);
+            if (ctx.Backend == Backend.Cpu)
+                ThrowsStatus(Status.BackendUnavailable, "map_buffers", () => c.AddRenderTarget(gl),
+                             "a render target on the CPU backend");
+            else  // no GL context on this thread
+                ThrowsStatus(Status.Device, "cudaGraphicsGLRegisterBuffer", () => c.AddRenderTarget(gl),
+                             "a GL target with no GL context");
+            Check(c.VertexCount == 49, "the refusals change nothing");
+        }
+    }
+
     static bool Same(float[] a, float[] b)
     {
         if (a.Length != b.Length) return false;
@@ -1430,6 +1458,7 @@ static unsafe class TestTearCloth
         Run("screen cut", TestScreenCut);
         Run("ReadMesh", TestReadMesh);
         Run("MapBuffers", TestMapBuffers);
+        Run("render targets", TestRenderTargets);
         Run("budget", TestBudget);
         Run("heat", TestHeat);
         Run("bad input", TestBadInput);
