@@ -60,11 +60,12 @@ run() {  # name seconds command...
 }
 TC_TEST_BACKEND=cuda run capi ${CAPI_LIMIT:-150} "$BUILD/tests/capi/capi_tests"
 TC_TEST_BACKEND=cuda run interop 60 "$BUILD/tests/interop/interop_tests"
-TC_TEST_BACKEND=cuda run remesh ${REMESH_LIMIT:-240} "$BUILD/tests/remesh/remesh_tests"
-TC_TEST_BACKEND=cuda run native ${NATIVE_LIMIT:-150} "$BUILD/tests/native/native_tests"
+# REMESH_FILTER, NATIVE_FILTER: gtest filters for a shorter run
+TC_TEST_BACKEND=cuda run remesh ${REMESH_LIMIT:-240} "$BUILD/tests/remesh/remesh_tests" --gtest_filter="${REMESH_FILTER:-*}"
+TC_TEST_BACKEND=cuda run native ${NATIVE_LIMIT:-150} "$BUILD/tests/native/native_tests" --gtest_filter="${NATIVE_FILTER:-*}"
 run bench ${BENCH_LIMIT:-200} "$BUILD/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 \
-  --sweep-max 1000000 --scenes "$SCENES" --json "$OUT/bench_cuda.json"
-run soak 90 "$BUILD/bench/tearcloth_soak" --backend cuda --scene "$SCENES/cloth_9022.obj" --frames 2000
+  --sweep-max ${SWEEP_MAX:-1000000} --scenes "$SCENES" --json "$OUT/bench_cuda.json"
+run soak 90 "$BUILD/bench/tearcloth_soak" --backend cuda --scene "$SCENES/cloth_9022.obj" --frames ${SOAK_FRAMES:-2000}
 note "soak: $(tail -3 "$OUT/soak.txt" | tr '\n' ' ')"
 note "== done, status $status"
 exit $status
