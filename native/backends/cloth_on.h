@@ -38,6 +38,9 @@ constexpr float kPullMassFloor = 0.25f;
 
 // A knife this many mean edges long may end its cracks on an edge (Knife::long_stroke).
 constexpr float kLongStrokeEdges = 4.0f;
+// A turn of the knife within this many mean edges of an end it stops at
+// inside the cloth is dropped (Cloth::cut).
+constexpr float kTurnNearEnd = 0.15f;
 
 // The length of the knife's middle line.
 inline float polyline_length(const Knife& k) {
@@ -516,6 +519,18 @@ public:
             tips_.prepend_held(knife, space);
             first = knife.given.front();
         }
+        // A turn a hair from an end the knife stops at would be a second
+        // point of the knife in the crack tip's face: the tip rules, which
+        // read one, then could not end the crack at a port beside it, and
+        // its CutPoint would be kept off the knife (a sliver by the port).
+        // So near, the turn is dropped; the path moves by less than
+        // kTurnNearEnd of an edge.
+        if (!knife.screen)
+            for (int end = 0; end < 2; ++end)
+                if (from[end] < 0) {
+                    const uint32_t j = end == 0 ? 0 : knife.size() - 1;
+                    drop_turns_near(knife, end, (knife.a[j] + knife.b[j]) * 0.5f, kTurnNearEnd * edge_);
+                }
         knife.long_stroke = !knife.screen && polyline_length(knife) >= kLongStrokeEdges * edge_;
         const uint32_t pair = tips_.free_pair();
         CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.staged_pair());

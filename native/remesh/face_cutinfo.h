@@ -298,14 +298,36 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
             bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
             return;
         }
-        // A tip with two ports that lies near one of them: the knife ended a
-        // hair short of a side (or of a border side it was taken through to,
-        // tips_onto_border.h) or by a node it snapped to. The cut runs
-        // straight between the ports, and that port is the crack's tip (the
-        // AtPort bits and kFaceTipPort).
+        // A tip in a face of two ports: the knife came in through one and
+        // ends inside (one knife point in the face), so the other port is
+        // the crack's end, made for it: the crossing of a border side that
+        // tips_onto_border.h took the knife through to (or the node it
+        // snapped to), or a side the knife ended a hair short of. Near one of
+        // the ports, the cut runs straight between them; else through the
+        // face's CutPoint. A port on the cloth's border is the crack's tip
+        // (the AtPort bits and kFaceTipPort): the CutPoint inside, or the
+        // port the knife came in by, would lie inside the crack, and a stroke
+        // going on from it would cut a second crack beside the first with a
+        // crumb between them. Elsewhere a straight face's tip is the port
+        // nearer the knife's end.
         uint32_t tip_port = 7;
+        const bool two_port_tip = fp.count == 2 && k.inner == 1 && k.tips;
         const bool two_port_straight = fp.count == 2 && k.inner == 1 && turn_near_a_port(fp, k, &tip_port);
-        if (two_port_straight && k.tips) code |= (k.tips << 2) | ((1u + tip_port) << kFaceTipPortShift);
+        if (two_port_tip) {
+            const auto border_side = [&](uint32_t s) { return edge_faces[2 * face_edges[3 * f + s] + 1] == kNone; };
+            const auto on_border = [&](uint32_t id) {
+                return id >= 3 ? border_side(id - 3) : border_side((id + 1) % 3) || border_side((id + 2) % 3);
+            };
+            if (!(tip_port < 7 && on_border(tip_port))) {
+                uint32_t border_port = 7;
+                for (uint32_t m = 0; m < 3; ++m) {
+                    if (((fp.cps >> m) & 1u) && on_border(3 + m)) border_port = 3 + m;
+                    if (((fp.nodes >> m) & 1u) && on_border(m)) border_port = m;
+                }
+                if (border_port < 7 || !two_port_straight) tip_port = border_port;
+            }
+            if (tip_port < 7) code |= (k.tips << 2) | ((1u + tip_port) << kFaceTipPortShift);
+        }
         const bool straight = two_port_straight || spur_near_its_node(fp, k);
         if (fp.count >= 1 && ((k.inner > 0 && !straight) || fp.count >= 3)) {
             code |= 8u | (fp.nodes << 4);

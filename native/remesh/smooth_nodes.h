@@ -160,7 +160,8 @@ TC_HD TC_INLINE void plan_smooth_move(const SmoothView& q, uint32_t v) {
         return;
     const vec3 P = q.X[v];
     float s0 = 2.0f;
-    vec3 mean{0, 0, 0}, apex = P;
+    vec3 mean{0, 0, 0}, apex = P, nearest = P;
+    float near2 = 3.4e38f, reach = 0.0f;
     uint32_t nb = 0, bn[2] = {kNone, kNone};
     for (uint32_t i = q.off[v]; i < q.off[v + 1]; ++i) {
         const uint32_t f = q.corners[i] / 3, k = q.corners[i] % 3;
@@ -170,6 +171,12 @@ TC_HD TC_INLINE void plan_smooth_move(const SmoothView& q, uint32_t v) {
             s0 = s;
             apex = equilateral_apex(P, q.X[a], q.X[b]);
         }
+        const float la = dot(q.X[a] - P, q.X[a] - P);
+        if (la < near2) {
+            near2 = la;
+            nearest = q.X[a];
+        }
+        reach += sqrtf(la);
         mean = mean + q.X[a] + q.X[b];
         for (uint32_t t = 1; t <= 2; ++t) {
             const uint32_t e = q.face_edges[3 * f + (k + t) % 3];
@@ -187,6 +194,11 @@ TC_HD TC_INLINE void plan_smooth_move(const SmoothView& q, uint32_t v) {
     if (nb == 0) {
         try_inner_moves(q, v, mean, m);
         try_inner_moves(q, v, apex, m);
+        // away from a neighbour the cut made a hair from it (a crack tip beside
+        // an old node), to the star's mean reach: what the two goals above
+        // cannot do where that neighbour sits between the node and them
+        const float d = sqrtf(near2), mean_reach = reach / float(deg);
+        if (d > 0.0f && d < 0.5f * mean_reach) try_inner_moves(q, v, P + (P - nearest) * ((mean_reach - d) / d), m);
     }
     else if (nb == 2)
         try_boundary_moves(q, v, bn, mean, m);
