@@ -1,8 +1,8 @@
 // test_cut_quality.cpp - the shape of the faces cuts make: the smallest angle
 // of any face (in the rest shape, measured here in double precision) after a
 // straight cut, a path cut in strokes, a wave cut in random and in even strokes
-// (ending by and on the border) and six crossing cuts, on the scene meshes and a
-// jittered grid, after every stroke.
+// (ending by and on the border) and six crossing cuts, on the scene meshes, a
+// jittered grid and a regular one, after every stroke.
 // The floors are the figures docs/cutting.md states: 12 degrees for a whole
 // straight cut, 10 for everything else (the meshes' own are 15 to 22).
 #include <cstdio>
@@ -26,6 +26,7 @@ std::vector<Mesh> quality_meshes() {
         if (load_scene(scene_path(name), x.m)) ms.push_back(x);
     }
     ms.push_back({"grid 24x24 jittered", grid_mesh(24, 24, 0.2f, 3)});
+    ms.push_back({"grid 17x23", grid_mesh(17, 23)});
     return ms;
 }
 
@@ -138,9 +139,15 @@ TEST(CutQuality, AWaveInEvenStrokesKeepsItsFloorAtTheBorder) {
     }
     for (const Mesh& x : quality_meshes()) {
         double off = 0;
-        EXPECT_GE(cut_strokes(x.m, split_path(path, 64), 2, x.name + ", wave in 64 strokes", &off), 10.0) << x.name;
-        std::printf("  the boundary within %.3f mean edges of the knife\n", off);
-        EXPECT_LE(off, 0.15) << x.name << ": the boundary strays from the knife";
+        // in 400, strokes end a hair past crossings, by nodes and a fifth of a
+        // face short of the border, and the drag goes on past the crack that
+        // was taken through to the border
+        for (uint32_t n : {64u, 400u}) {
+            const std::string where = x.name + ", wave in " + std::to_string(n) + " strokes";
+            EXPECT_GE(cut_strokes(x.m, split_path(path, n), 2, where, &off), 10.0) << where;
+            std::printf("  the boundary within %.3f mean edges of the knife\n", off);
+            EXPECT_LE(off, 0.15) << where << ": the boundary strays from the knife";
+        }
     }
 }
 
