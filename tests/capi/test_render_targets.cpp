@@ -62,37 +62,34 @@ TEST_CASE("tc_cloth_add_render_target refuses bad input and changes nothing", "[
     d.struct_size = 16;  // a header older than the call
     TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_add_render_target(c, &d, &id), TC_ERROR_STRUCT_SIZE);
 
-    const auto refused = [&](const char* what, tc_render_target_desc bad, const char* word) {
-        INFO(what);
-        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_add_render_target(c, &bad, &id), TC_ERROR_INVALID_ARGUMENT);
-        CHECK(mentions(last_error(), word));
+    struct Bad {
+        const char* what;
+        void (*spoil)(tc_render_target_desc&);
+        const char* word;  // the message names it
     };
-    d = good;
-    d.kind = 99;
-    refused("an unknown kind", d, "kind");
-    d = good;
-    d.capacity_vertices = 0;
-    refused("no capacity", d, "capacity");
-    d = good;
-    d.positions_offset_bytes = TC_RENDER_NO_ATTRIBUTE;
-    d.normals_offset_bytes = TC_RENDER_NO_ATTRIBUTE;
-    refused("neither attribute", d, "neither");
-    d = good;
-    d.stride_bytes = 26;
-    refused("a stride that is not whole floats", d, "multiples of 4");
-    d = good;
-    d.normals_offset_bytes = 14;
-    refused("a misaligned normal", d, "multiples of 4");
-    d = good;
-    d.normals_offset_bytes = 8;
-    refused("overlapping attributes", d, "overlap");
-    d = good;
-    d.stride_bytes = 20;
-    refused("a normal past the stride", d, "past stride");
-    d = good;
-    d.stride_bytes = 0;  // packed: 24 for both
-    d.normals_offset_bytes = 16;
-    refused("packed, yet the normal reaches past 24 bytes", d, "past stride");
+    const Bad bad[] = {
+        {"an unknown kind", [](tc_render_target_desc& b) { b.kind = 99; }, "kind"},
+        {"no capacity", [](tc_render_target_desc& b) { b.capacity_vertices = 0; }, "capacity"},
+        {"neither attribute",
+         [](tc_render_target_desc& b) { b.positions_offset_bytes = b.normals_offset_bytes = TC_RENDER_NO_ATTRIBUTE; },
+         "neither"},
+        {"a stride that is not whole floats", [](tc_render_target_desc& b) { b.stride_bytes = 26; }, "multiples of 4"},
+        {"a misaligned normal", [](tc_render_target_desc& b) { b.normals_offset_bytes = 14; }, "multiples of 4"},
+        {"overlapping attributes", [](tc_render_target_desc& b) { b.normals_offset_bytes = 8; }, "overlap"},
+        {"a normal past the stride", [](tc_render_target_desc& b) { b.stride_bytes = 20; }, "past stride"},
+        {"packed, yet the normal reaches past 24 bytes",
+         [](tc_render_target_desc& b) {
+             b.stride_bytes = 0;
+             b.normals_offset_bytes = 16;
+         }, "past stride"},
+    };
+    for (const Bad& b : bad) {
+        INFO(b.what);
+        d = good;
+        b.spoil(d);
+        TC_CHECK_FAILS_UNCHANGED(c, tc_cloth_add_render_target(c, &d, &id), TC_ERROR_INVALID_ARGUMENT);
+        CHECK(mentions(last_error(), b.word));
+    }
     CHECK(id == 77u);  // never written
 
     // no render target to remove; writing none is nothing to do
