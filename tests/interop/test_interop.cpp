@@ -143,8 +143,11 @@ struct Egl {
             why = "no eglGetProcAddress";
             return;
         }
+        // EGL's own functions from the library (eglGetProcAddress need not
+        // return core ones before EGL 1.5), OpenGL's through eglGetProcAddress
         const auto get = [&](auto& f, const char* name) {
-            f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(getProcAddress(name));
+            void* p = dlsym(lib, name);
+            f = reinterpret_cast<std::remove_reference_t<decltype(f)>>(p ? p : reinterpret_cast<void*>(getProcAddress(name)));
             if (!f && why.empty()) why = std::string("no ") + name;
         };
         PFNEGLINITIALIZEPROC initialize;
@@ -291,6 +294,10 @@ struct Vk {
             return;
         }
         gipa = reinterpret_cast<PFN_vkGetInstanceProcAddr>(dlsym(lib, "vkGetInstanceProcAddr"));
+        if (!gipa) {
+            why = "no vkGetInstanceProcAddr in libvulkan.so.1";
+            return;
+        }
         auto createInstance = reinterpret_cast<PFN_vkCreateInstance>(gipa(nullptr, "vkCreateInstance"));
         VkApplicationInfo app{VK_STRUCTURE_TYPE_APPLICATION_INFO};
         app.pApplicationName = "tearcloth interop_tests";
