@@ -38,8 +38,8 @@ constexpr float kPullMassFloor = 0.25f;
 
 // A knife this many mean edges long may end its cracks on an edge (Knife::long_stroke).
 constexpr float kLongStrokeEdges = 4.0f;
-// A turn of the knife within this many mean edges of an end it stops at
-// inside the cloth is dropped (Cloth::cut).
+// A turn of the knife within this many mean edges of an end matched to no
+// crack tip is dropped (drop_turns_by_free_ends).
 constexpr float kTurnNearEnd = 0.15f;
 
 // The length of the knife's middle line.
@@ -423,32 +423,16 @@ public:
         if (!targets_) fail(Status::out_of_range, "tc_cloth_remove_render_target: the cloth has no render targets");
         targets_->remove(id);
     }
-    // World positions and normals into every target, as many vertices as
-    // each holds. GL targets are unmapped after the writes, on the stream;
-    // external memory has no such order, so the host waits for the writes.
+    // GL targets are unmapped after the writes, on the stream; external
+    // memory has no such order, so the host waits for the writes.
     void write_render_targets() override {
         if (!targets_ || targets_->empty()) return;
         const uint32_t V = st_.vertex_count;
         if (render_n_.size() != V) render_n_ = Array<vec3>(ex_.memory(), V);
         vertex_normals(ex_, st_, render_n_.data());
-        const vec3* x = st_.x.data();
-        const vec3* nrm = render_n_.data();
-        const vec3 anchor = anchor_;
         const std::vector<RenderTargetView> views = targets_->map();
         try {
-            for (const RenderTargetView& t : views)
-                ex_.for_each(V < t.capacity ? V : t.capacity, [=] TC_HD(uint32_t i) {
-                    uint8_t* vertex = t.base + size_t(i) * t.stride;
-                    if (t.positions_offset != kNoAttribute) {
-                        const vec3 w = x[i] + anchor;
-                        float* q = reinterpret_cast<float*>(vertex + t.positions_offset);
-                        q[0] = w.x, q[1] = w.y, q[2] = w.z;
-                    }
-                    if (t.normals_offset != kNoAttribute) {
-                        float* q = reinterpret_cast<float*>(vertex + t.normals_offset);
-                        q[0] = nrm[i].x, q[1] = nrm[i].y, q[2] = nrm[i].z;
-                    }
-                });
+            write_render_views(ex_, views, V, st_.x.data(), anchor_, render_n_.data());
         } catch (...) {
             try {
                 targets_->unmap();
@@ -519,18 +503,7 @@ public:
             tips_.prepend_held(knife, space);
             first = knife.given.front();
         }
-        // A turn a hair from an end the knife stops at would be a second
-        // point of the knife in the crack tip's face: the tip rules, which
-        // read one, then could not end the crack at a port beside it, and
-        // its CutPoint would be kept off the knife (a sliver by the port).
-        // So near, the turn is dropped; the path moves by less than
-        // kTurnNearEnd of an edge.
-        if (!knife.screen)
-            for (int end = 0; end < 2; ++end)
-                if (from[end] < 0) {
-                    const uint32_t j = end == 0 ? 0 : knife.size() - 1;
-                    drop_turns_near(knife, end, (knife.a[j] + knife.b[j]) * 0.5f, kTurnNearEnd * edge_);
-                }
+        if (!knife.screen) drop_turns_by_free_ends(knife, from, kTurnNearEnd * edge_);
         knife.long_stroke = !knife.screen && polyline_length(knife) >= kLongStrokeEdges * edge_;
         const uint32_t pair = tips_.free_pair();
         CutResult r = cut_mesh(ex_, st_, knife, rest_space, cp_, sp_, timings_, tips_.staged_pair());

@@ -17,6 +17,8 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/hd.h"
+#include "core/math.h"
 
 namespace tc {
 
@@ -70,6 +72,27 @@ struct RenderTargetView {
     uint8_t* base = nullptr;
     uint32_t capacity = 0, stride = 0, positions_offset = kNoAttribute, normals_offset = kNoAttribute;
 };
+
+// One pass a target: vertex i's world position (x[i] + anchor) and normal
+// into each view, for the first min(V, capacity) vertices.
+// In: #V positions in the cloth's local frame, its anchor, #V unit normals.
+template <class Ex>
+void write_render_views(Ex& ex, const std::vector<RenderTargetView>& views, uint32_t V, const vec3* x, vec3 anchor,
+                        const vec3* normals) {
+    for (const RenderTargetView& t : views)
+        ex.for_each(V < t.capacity ? V : t.capacity, [=] TC_HD(uint32_t i) {
+            uint8_t* vertex = t.base + size_t(i) * t.stride;
+            if (t.positions_offset != kNoAttribute) {
+                const vec3 w = x[i] + anchor;
+                float* q = reinterpret_cast<float*>(vertex + t.positions_offset);
+                q[0] = w.x, q[1] = w.y, q[2] = w.z;
+            }
+            if (t.normals_offset != kNoAttribute) {
+                float* q = reinterpret_cast<float*>(vertex + t.normals_offset);
+                q[0] = normals[i].x, q[1] = normals[i].y, q[2] = normals[i].z;
+            }
+        });
+}
 
 // The targets of one cloth, on its device and stream.
 class RenderTargets {

@@ -41,6 +41,20 @@ inline void drop_turns_near(Knife& k, int end, vec3 p, float d) {
     }
 }
 
+// A turn a hair from an end the knife stops at (one matched to no crack tip:
+// from[end] < 0) would be a second point of the knife in the crack tip's
+// face: the tip rules, which read one, then could not end the crack at a
+// port beside it, and its CutPoint would be kept off the knife, a sliver by
+// the port. Turns within d of such an end are dropped; the path moves by
+// less than d where it turned.
+inline void drop_turns_by_free_ends(Knife& k, const int from[2], float d) {
+    for (int end = 0; end < 2; ++end)
+        if (from[end] < 0) {
+            const uint32_t j = end == 0 ? 0 : k.size() - 1;
+            drop_turns_near(k, end, (k.a[j] + k.b[j]) * 0.5f, d);
+        }
+}
+
 // How far line j of the ribbon moves to pass through a tip at p. A blade
 // line is centred on it. A camera ray (a screen knife, near plane to far
 // plane) only moves across itself: centring it would slide it metres along
