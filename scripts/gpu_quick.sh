@@ -21,7 +21,8 @@ note "commit ${TC_COMMIT:-$(git rev-parse --short HEAD 2>/dev/null || echo unkno
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader >>"$s" 2>&1
 # the GL and Vulkan loaders, where the image has only the driver (.deps/gfx/debs
 # from scripts/prepare_device_deps.sh)
-if ! ldconfig -p | grep -q libvulkan.so.1 || ! ldconfig -p | grep -q libEGL.so.1; then
+LOADERS=$(ldconfig -p)
+if ! grep libvulkan.so.1 <<<"$LOADERS" >/dev/null || ! grep libEGL.so.1 <<<"$LOADERS" >/dev/null; then
   for f in "$DEPS"/gfx/debs/lib{vulkan1,egl1,glvnd0,opengl0,gl1,glx0,gles2}_*.deb; do
     [ -f "$f" ] && dpkg -x "$f" /
   done
