@@ -257,7 +257,7 @@ public:
                 !find_new_tear(ex_, st_, sp_.tear_strain, fresh_limit_, held, step, knife))
                 break;
             if (from < 0 && same_point(knife.given.front(), refused_start_)) break;  // refused before
-            if (knife.start_vertex != kNone) fit_tear_end(knife);
+            fit_tear_ends(knife);
             const uint32_t pair = tips_.free_pair();
             CutResult r;
             try {
@@ -282,14 +282,25 @@ public:
             tethers_cut(kept_ids);
         }
     }
-    // A crack from a vertex ends where tear_end says, about a step on.
-    void fit_tear_end(Knife& knife) {
+    // A crack from a vertex ends where tear_end says, about a step on; a new
+    // slit inside the cloth has two free ends, each fitted so from its centre
+    // half a step on either side (a slit end a hair from an edge crossing of
+    // its own made a 9.45 degree face by the border of cloth_9022).
+    void fit_tear_ends(Knife& knife) {
         const vec3 start = knife.given.front(), ahead = knife.given.back() - start;
         const vec3 blade = (knife.b[0] - knife.a[0]) * 0.5f;
         const float step = length(ahead), bl = length(blade);
         if (!(step > 0.0f) || !(bl > 0.0f)) return;
-        const vec3 pts[2] = {start, tear_end(ex_, st_, start, ahead * (1.0f / step), blade * (1.0f / bl), step)};
+        const vec3 dir = ahead * (1.0f / step), normal = blade * (1.0f / bl);
         const uint32_t from = knife.start_vertex;
+        vec3 pts[2] = {start, vec3{}};
+        if (from != kNone) {
+            pts[1] = tear_end(ex_, st_, start, dir, normal, step);
+        } else {
+            const vec3 centre = start + ahead * 0.5f;
+            pts[0] = tear_end(ex_, st_, centre, dir * -1.0f, normal, 0.5f * step);
+            pts[1] = tear_end(ex_, st_, centre, dir, normal, 0.5f * step);
+        }
         knife = knife_from_blade(pts, 2, blade);
         knife.start_vertex = from;
     }

@@ -151,6 +151,50 @@ TEST(Tear, APointPullTearsAFlapAlongOneCrackWithoutCrumbs) {
     }
 }
 
+TEST(Tear, AGrowingPullFromTwoPinnedCornersTearsWithoutSlivers) {
+    // The bench's scene 18: a cloth held by its two top corners, the vertex
+    // nearest the bottom middle pulled down and out harder every frame. The
+    // corners tear first, then new cracks start inside the cloth as slits
+    // with two free ends (a slit end a hair from an edge crossing of its own
+    // once made a 9.45 degree face on cloth_9022).
+    auto be = backend_under_test();
+    for (const char* name : {"cloth_2822.obj", "cloth_9022.obj"}) {
+        SCOPED_TRACE(name);
+        tc::HostMesh m;
+        if (!load_scene(scene_path(name), m)) GTEST_SKIP();
+        tc::SolverParams sp;
+        sp.tear_strain = 1.5f;
+        auto c = be->create_cloth(m, sp, tc::CutParams{});
+        const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
+        uint32_t grab = 0, corner[2] = {0, 0};
+        for (uint32_t i = 0; i < m.positions.size(); ++i) {
+            const vec3 p = m.positions[i];
+            if (length(p - vec3{0.5f, 0, 0}) < length(m.positions[grab] - vec3{0.5f, 0, 0})) grab = i;
+            if (p.x - p.y < m.positions[corner[0]].x - m.positions[corner[0]].y) corner[0] = i;  // top left
+            if (p.x + p.y > m.positions[corner[1]].x + m.positions[corner[1]].y) corner[1] = i;  // top right
+        }
+        for (uint32_t v : corner) c->pin(v, m.positions[v]);
+        double angle = 180.0;  // the smallest after any tear
+        for (int f = 0; f < 30; ++f) {
+            c->pull(grab, vec3{0.0f, -0.02f * float(f), 0.3f});
+            const uint32_t t0 = c->tears();
+            ASSERT_NO_THROW(c->step(1.0f / 60.0f)) << "frame " << f;
+            if (c->tears() != t0) {
+                const tc::ClothSnapshot s = c->snapshot();
+                angle = std::min(angle, smallest_angle_deg(s.rest, s.faces));
+                expect_valid_mesh(s, area0, "growing pull");
+            }
+        }
+        const std::vector<double> a = piece_rest_areas(*c);
+        std::printf("%u tears, %zu pieces, smallest angle after a tear %.2f (the mesh's own %.2f)\n", c->tears(),
+                    a.size(), angle, smallest_angle_deg(m.positions, m.faces));
+        EXPECT_GT(c->tears(), 0u);
+        EXPECT_LE(a.size(), 4u);
+        EXPECT_GE(angle, 10.0);
+        for (double x : a) EXPECT_GT(x, 10 * face) << "a crumb";
+    }
+}
+
 TEST(Tear, TwoHandsPullingAClothApartTearItInTwo) {
     auto be = backend_under_test();
     const tc::HostMesh m = grid_mesh(24, 24, 0.2f, 5);
