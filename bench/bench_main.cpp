@@ -39,9 +39,11 @@ struct Options {
 double state_bytes(double V, double F, double E) { return V * (72 + 4 + 8) + F * (12 + 12 + 12 + 24) + E * (16 + 32); }
 
 // One solver iteration must read the positions and the constraint and
-// topology data it uses and write the positions.
+// topology data it uses and write the positions. The scenes are flat cloths,
+// whose hinges are the vertices' stencils (solver/bend_stencil.h): a count a
+// vertex and 8 B an entry, one entry per vertex, per edge end and per corner.
 double step_iteration_bytes(double V, double F, double E) {
-    return V * (12 + 12 + 12 + 12 + 4) + F * (12 + 16 + 4 + 12 + 12) + E * (8 + 8 + 16 + 8 + 8);
+    return V * (12 + 12 + 12 + 12 + 4 + 4) + F * (12 + 16 + 4 + 12 + 12) + 8 * (V + 2 * E + 3 * F);
 }
 
 json summary_json(const Summary& s) { return json{{"median_ms", s.median * 1e3}, {"p10_ms", s.p10 * 1e3}, {"p90_ms", s.p90 * 1e3}, {"n", s.n}}; }

@@ -43,6 +43,15 @@ struct Constraints {
     Array<uint32_t> hinge_offsets;
     Array<uint32_t> hinge_slot;
     uint32_t hinge_terms = 0;
+    // The flat hinges (rest curvature zero: hinge_rest is 0) have no terms
+    // there: their projection is zero, so their terms -w K_v K_j x_j are
+    // linear in the positions, and each vertex sums them as one stencil over
+    // itself, its ring and the far vertices across its opposite edges
+    // (solver/bend_stencil.h). Vertex v's entries start at 3 coff[v] + v
+    // (room for 1 + 3 corners), bend_count[v] of them are used.
+    Array<uint32_t> bend_count;   // #V
+    Array<uint32_t> bend_vertex;  // 9 #F + #V
+    Array<float> bend_weight;     // 9 #F + #V
 };
 
 // What a vertex made on the old surface (a cut's CutPoint, a node slid or

@@ -8,6 +8,7 @@
 
 #include "core/cloth_state.h"
 #include "core/params.h"
+#include "solver/bend_stencil.h"
 #include "solver/element_math.h"
 #include "solver/hinge_incidence.h"
 
@@ -38,6 +39,10 @@ void build_stretch_frames(Ex& ex, const ClothState& s, const SolverParams& p, Co
         weight[f] = kstretch * area * sc * sc;
     });
 }
+
+// A hinge's rest curvature below this many of its edge's length counts as
+// none (a flat cloth's is rounding noise, about 1e-7 of it).
+constexpr float kFlatHinge = 1e-4f;
 
 // Per edge: the bending hinge over its two faces (#E by 4 weights, #E by 2
 // opposite vertices, rest curvature length, weight); zero on a boundary edge.
@@ -74,7 +79,10 @@ void build_bending_hinges(Ex& ex, const ClothState& s, const SolverParams& p, Co
         for (int i = 0; i < 4; ++i) hk[4 * e + i] = K[i];
         opposite[2 * e] = o[0];
         opposite[2 * e + 1] = o[1];
-        rest[e] = length(q);
+        // flat within a ten-thousandth of a radian or so: exactly flat, so that
+        // the hinge folds into the vertices' stencil (bend_stencil.h)
+        const float r = length(q);
+        rest[e] = r > kFlatHinge * length(X[b] - X[a]) ? r : 0.0f;
         weight[e] = area_sum > 0.0f ? kbend * 3.0f / area_sum : 0.0f;
     });
 }
@@ -131,8 +139,9 @@ void build_masses_and_diagonal(Ex& ex, const ClothState& s, const SolverParams& 
 }
 
 // The gather layout of the step (cloth_state.h): corners are already listed
-// per vertex; hinge terms are numbered per vertex in its corner order (count,
-// scan, fill), so the layout is the same on every backend.
+// per vertex; the terms of curved hinges are numbered per vertex in its corner
+// order (count, scan, fill), so the layout is the same on every backend. (Flat
+// hinges have no terms: see bend_stencil.h.)
 template <class Ex>
 void build_gather_layout(Ex& ex, const ClothState& s, Constraints& c) {
     Memory& mem = ex.memory();
@@ -143,6 +152,7 @@ void build_gather_layout(Ex& ex, const ClothState& s, Constraints& c) {
     const uint32_t* coff = s.topo.corner_offsets.data();
     const uint32_t* corners = s.topo.corners.data();
     const float* hw = c.hinge_weight.data();
+    const float* hrest = c.hinge_rest.data();
     c.corner_slot = Array<uint32_t>(mem, 3 * size_t(F));
     c.hinge_offsets = Array<uint32_t>(mem, size_t(V) + 1);
     c.hinge_slot = Array<uint32_t>(mem, 4 * size_t(E));
@@ -157,7 +167,7 @@ void build_gather_layout(Ex& ex, const ClothState& s, Constraints& c) {
                 const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
                 for (uint32_t j = 0; j < 3; ++j) {
                     uint32_t e, slot;
-                    if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hw[e] != 0.0f) ++n;
+                    if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hw[e] != 0.0f && hrest[e] != 0.0f) ++n;
                 }
             }
         hoff[v] = n;
@@ -170,7 +180,7 @@ void build_gather_layout(Ex& ex, const ClothState& s, Constraints& c) {
             const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
             for (uint32_t j = 0; j < 3; ++j) {
                 uint32_t e, slot;
-                if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hw[e] != 0.0f)
+                if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hw[e] != 0.0f && hrest[e] != 0.0f)
                     hslot[4 * e + slot] = n++;
             }
         }
@@ -196,6 +206,7 @@ Constraints build_constraints(Ex& ex, const ClothState& s, const SolverParams& p
     build_bending_hinges(ex, s, p, c);
     build_masses_and_diagonal(ex, s, p, c);
     build_gather_layout(ex, s, c);
+    build_bend_stencil(ex, s, c);
     return c;
 }
 

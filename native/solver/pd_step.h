@@ -3,10 +3,12 @@
 //
 // Each iteration is two launches over the current iterate:
 //   faces + edges: the force terms w_f (P(F_f) - F_f) G_k of stretch (P clamps
-//            singular values) and w_e K_k (p(q_e) - q_e) of bending, each
-//            written where its vertex will find it (Constraints::*_slot)
-//   vertices: sum its terms in one contiguous run, Jacobi update
-//            x + r / diag, Chebyshev blend, colliders
+//            singular values) and w_e K_k (p(q_e) - q_e) of curved bending
+//            hinges, each written where its vertex will find it
+//            (Constraints::*_slot)
+//   vertices: sum its terms in one contiguous run and its flat hinges'
+//            linear stencil (bend_stencil.h), Jacobi update x + r / diag,
+//            Chebyshev blend, colliders
 // Each vertex sums its terms in a fixed order, so the result does not depend
 // on thread count or backend. Pinned vertices are held exactly.
 #pragma once
@@ -70,7 +72,8 @@ struct SubstepView {
     vec3 *x, *v;
     const uint32_t* pinned;
     const vec3 *target, *force;
-    const uint32_t *faces, *edges, *coff, *cslot, *hoff, *hslot, *hopp;
+    const uint32_t *faces, *edges, *coff, *cslot, *hoff, *hslot, *hopp, *bcount, *bvert;
+    const float* bweight;
     const float *dinv, *fw, *hk, *hrest, *hw, *mass, *diag;
     vec3 *s, *x0, *cforce, *hforce;
     vec3* buf[3];  // the Chebyshev iterates, rotated (see iterate_buffers)
@@ -102,6 +105,9 @@ inline SubstepView substep_view(ClothState& st, StepScratch& w, const SolverPara
     q.hoff = st.con.hinge_offsets.data();
     q.hslot = st.con.hinge_slot.data();
     q.hopp = st.con.hinge_opposite.data();
+    q.bcount = st.con.bend_count.data();
+    q.bvert = st.con.bend_vertex.data();
+    q.bweight = st.con.bend_weight.data();
     q.dinv = st.con.face_dinv.data();
     q.fw = st.con.face_weight.data();
     q.hk = st.con.hinge_k.data();
@@ -165,7 +171,7 @@ TC_HD TC_INLINE void face_terms(const SubstepView& q, const vec3* xc, uint32_t f
 
 // Bending terms of edge e, each written where its vertex will gather it.
 TC_HD TC_INLINE void hinge_terms(const SubstepView& q, const vec3* xc, uint32_t e) {
-    if (q.hw[e] == 0.0f) return;  // a boundary edge: no terms
+    if (q.hw[e] == 0.0f || q.hrest[e] == 0.0f) return;  // a boundary edge, or flat: in the vertices' stencil
     const vec3 xs[4] = {xc[q.edges[2 * e]], xc[q.edges[2 * e + 1]], xc[q.hopp[2 * e]], xc[q.hopp[2 * e + 1]]};
     vec3 out[4];
     bending_terms(xs, q.hk + 4 * e, q.hrest[e], q.hw[e], out);
@@ -194,6 +200,8 @@ TC_HD TC_INLINE void vertex_update(const SubstepView& q, const vec3* xc, const v
     vec3 r = (q.s[i] - xc[i]) * mi;
     for (uint32_t n = q.coff[i]; n < q.coff[i + 1]; ++n) r += q.cforce[n];
     for (uint32_t n = q.hoff[i]; n < q.hoff[i + 1]; ++n) r += q.hforce[n];
+    const uint32_t b = 3 * q.coff[i] + i;  // the flat hinges (bend_stencil.h)
+    for (uint32_t n = b; n < b + q.bcount[i]; ++n) r += xc[q.bvert[n]] * q.bweight[n];
     const float d = mi + q.diag[i];
     const vec3 jac = d > 0.0f ? xc[i] + r * (1.0f / d) : xc[i];
     const vec3 blended = (jac - xc[i]) * (om * q.p.relaxation) + (xc[i] - xp[i]) * om + xp[i];

@@ -44,13 +44,14 @@ struct Scene {
 };
 
 // A 6x6 jittered grid with a curved rest shape (so hinges carry rest
-// curvature), pinned at the two top corners with targets moved off the rest
+// curvature; with bulge 0 it is flat and every hinge folds into the
+// vertices' stencils, solver/bend_stencil.h), pinned at the two top corners with targets moved off the rest
 // shape, pulled at a few vertices for a few warm-up steps so that the compared
 // step starts from a deformed, moving state, with different forces then.
-Scene make_scene(const tc::SolverParams& test) {
+Scene make_scene(const tc::SolverParams& test, float bulge = 0.05f) {
     Scene sc;
     const uint32_t res = 6, n = res + 1;
-    sc.mesh = jittered_grid(res, 0.25f, 7, 0.05f);
+    sc.mesh = jittered_grid(res, 0.25f, 7, bulge);
     sc.pre = warmup_params();
     sc.test = test;
     sc.pins[0] = res * n;
@@ -209,6 +210,15 @@ TEST(SolverDirect, DefaultMaterialMatchesDirectSolve) {
     p.iterations = 3000;
     p.chebyshev_rho = 0.99f;
     check_against_direct(make_scene(p), "default material", 1e-3);
+}
+
+TEST(SolverDirect, FlatRestShapeMatchesDirectSolve) {
+    // every hinge flat: bending as the vertices' linear stencils
+    tc::SolverParams p = direct_params();
+    p.bend_stiffness = 0.05f;
+    p.iterations = 3000;
+    p.chebyshev_rho = 0.99f;
+    check_against_direct(make_scene(p, 0.0f), "flat rest shape", 1e-3);
 }
 
 TEST(SolverDirect, SoftBendyStrainLimitedMatchesDirectSolve) {

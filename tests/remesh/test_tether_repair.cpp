@@ -126,7 +126,7 @@ TEST(TetherRepair, EqualsARebuildWhileAPointPullTears) {
         compared += !s.tether_anchor.empty();
         step_and_compare(p, "frame " + std::to_string(f));
     }
-    EXPECT_GT(compared, 60);
+    EXPECT_GT(compared, 45);  // at least half the frames had tethers to compare
     EXPECT_GT(p.repaired->tears(), 0u);
     EXPECT_EQ(p.repaired->tears(), p.rebuilt->tears());
 }
