@@ -71,6 +71,7 @@ set(TC_NATIVE_SOURCES
   native/core/host_mesh.cpp
   native/core/memory.cpp
   native/topology/validate_mesh.cpp
+  native/topology/locality_order.cpp
   native/exec/thread_pool.cpp
   native/remesh/knife.cpp
   native/backends/backend_cpu.cpp
@@ -80,7 +81,8 @@ set(TC_NATIVE_SOURCES
   capi/src/api_cloth.cpp
   capi/src/api_cut.cpp
   capi/src/api_heat.cpp
-  capi/src/api_render.cpp)
+  capi/src/api_render.cpp
+  capi/src/api_mesh.cpp)
 if(TC_HAVE_CUDA)
   list(APPEND TC_NATIVE_SOURCES native/backends/backend_cuda.cu native/backends/render_targets_cuda.cu)
 else()

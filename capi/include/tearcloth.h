@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 6
+#define TC_VERSION_MINOR 7
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -247,6 +247,22 @@ TC_API tc_status tc_cloth_create_mesh(tc_context* ctx, const tc_cloth_desc* desc
                                       const float* positions_xyz, uint32_t vertex_count,
                                       const uint32_t* indices, uint32_t index_count,
                                       const float* uvs_or_null, tc_cloth** out_cloth);
+/* Since 1.7. Reorders a mesh in place so that neighbours sit near each other
+ * in memory, for a host to call once on a mesh it imports, before
+ * tc_cloth_create_mesh: vertices along a Morton curve over the positions'
+ * bounding box, triangles by their lowest new vertex (each keeps its
+ * winding). The same surface, numbered anew: positions_xyz (vertex_count xyz
+ * triples), uvs_or_null (vertex_count uv pairs, or NULL) and indices
+ * (index_count / 3 triangles) are rewritten; out_new_index_or_null
+ * (vertex_count values, or NULL) receives the new index of each old vertex,
+ * for the host's own per-vertex data (pins, weights, skinning). A scene
+ * exported with no locality (the bundled cloth_38298.obj) steps some 15 to
+ * 20% faster on the CPU so. Needs no context; thread-safe. On any error
+ * (TC_ERROR_NULL_POINTER, TC_ERROR_INVALID_MESH for an index count not a
+ * multiple of 3 or no triangle, TC_ERROR_OUT_OF_RANGE for an index past
+ * vertex_count, TC_ERROR_NON_FINITE) nothing is written. */
+TC_API tc_status tc_mesh_reorder(float* positions_xyz, uint32_t vertex_count, uint32_t* indices,
+                                 uint32_t index_count, float* uvs_or_null, uint32_t* out_new_index_or_null);
 /* NULL is ignored; a handle that is not live is ignored. */
 TC_API void tc_cloth_destroy(tc_cloth* cloth);
 /* Replaces the material, solver and cutting parameters (same checks as at

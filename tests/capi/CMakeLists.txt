@@ -12,6 +12,7 @@ add_executable(capi_tests
   test_handles.cpp
   test_grid.cpp
   test_mesh.cpp
+  test_mesh_reorder.cpp
   test_desc.cpp
   test_step.cpp
   test_pins.cpp
