@@ -29,6 +29,7 @@ struct Options {
     int threads = 0, iterations = 8, frames = 120, reps = 5;
     int cpu_frames = 20, cpu_reps = 1;  // the CPU is a thousand times slower: fewer samples
     uint32_t sweep_max = 2000000, cpu_sweep_max = 160000;
+    bool reorder = true;  // the scene meshes renumbered as tc_mesh_reorder does, as a host would on import
 };
 
 // Bytes a phase must move at the least: its inputs read once, its outputs
@@ -156,7 +157,7 @@ struct Bench {
     // Paper scene 16: the curtain cut in six directions, one cut a frame.
     void scene16(const std::string& file, const std::string& label) {
         tc::HostMesh m;
-        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) {
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m, opt.reorder)) {
             std::printf("%-6s %-22s (missing %s)\n", name.c_str(), label.c_str(), file.c_str());
             return;
         }
@@ -207,7 +208,7 @@ struct Bench {
     // through the moving cloth (world space).
     void scene17(const std::string& file) {
         tc::HostMesh m;
-        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) return;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m, opt.reorder)) return;
         auto c = curtain(m);
         for (int w = 0; w < 30; ++w) c->step(1.0f / 60.0f);
         std::vector<double> steps, cuts, frames, launches;
@@ -261,7 +262,7 @@ struct Bench {
     // ends with a sync anyway).
     void scene18(const std::string& file, const std::string& label) {
         tc::HostMesh m;
-        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) return;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m, opt.reorder)) return;
         tc::SolverParams p = params();
         p.tear_strain = 1.5f;
         auto c = be->create_cloth(m, p, tc::CutParams{});
@@ -301,7 +302,7 @@ struct Bench {
     // on its own.
     void scene19(const std::string& file, const std::string& label) {
         tc::HostMesh m;
-        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m)) return;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m, opt.reorder)) return;
         auto c = curtain(m);
         const tc::vec3 centre{0.5f, 0.35f, 0.0f};
         c->set_heat_sources({tc::HeatSource{centre, 0.25f, 1500.0f}});
@@ -379,6 +380,8 @@ int main(int argc, char** argv) {
     app.add_option("--cpu-sweep-max", opt.cpu_sweep_max, "largest sweep size on the CPU (faces)");
     app.add_option("--scenes", opt.scenes, "folder with cloth_*.obj");
     app.add_option("--json", opt.json_path, "where to write the results");
+    app.add_flag("--reorder,!--no-reorder", opt.reorder,
+                 "renumber the scene meshes for locality (tc_mesh_reorder) before use (default), or keep the files' order");
     CLI11_PARSE(app, argc, argv);
     if (opt.scenes.empty()) opt.scenes = TC_BENCH_SCENES_DIR;
 
@@ -407,8 +410,9 @@ int main(int argc, char** argv) {
                 bench.be = tc::make_cpu_backend(opt.threads);
             }
             bench.bandwidth = bench.be->copy_bandwidth();
-            std::printf("# %s: %s, copy bandwidth %.0f GB/s (read + write)\n", b.c_str(),
-                        bench.be->device_name().c_str(), bench.bandwidth * 1e-9);
+            std::printf("# %s: %s, copy bandwidth %.0f GB/s (read + write); scene meshes %s\n", b.c_str(),
+                        bench.be->device_name().c_str(), bench.bandwidth * 1e-9,
+                        opt.reorder ? "reordered (tc_mesh_reorder)" : "in their files' order");
             bench.scene16("cloth_2822.obj", "16a six cuts");
             bench.scene16("cloth_9022.obj", "16b six cuts");
             bench.scene16("cloth_38298.obj", "16c six cuts");
@@ -420,6 +424,7 @@ int main(int argc, char** argv) {
             bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
             all[b] = json{{"device", bench.be->device_name()},
                           {"copy_bandwidth_GBps", bench.bandwidth * 1e-9},
+                          {"meshes_reordered", opt.reorder},
                           {"results", bench.out}};
         }
     } catch (const tc::Error& e) {

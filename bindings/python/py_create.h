@@ -90,4 +90,37 @@ inline std::unique_ptr<Cloth> create_mesh(const py::object& ctx_obj, const py::o
     });
 }
 
+// tc_mesh_reorder on copies: (positions (V, 3), indices (F, 3), uvs (V, 2) or
+// None, new_index (V,)), new_index[i] the new index of old vertex i.
+inline py::tuple mesh_reorder(const py::object& positions, const py::object& indices, const py::object& uvs) {
+    py::ssize_t vertex_rows = 0, uv_rows = 0;
+    const farray position_rows = as_rows(positions, 3, "positions", &vertex_rows);
+    const auto index_array = as_indices(indices);
+    const uint32_t vertex_count = as_u32_count(vertex_rows, "vertex count"),
+                   index_count = as_u32_count(index_array.size(), "index count");
+    py::array_t<float> pos_out({vertex_rows, py::ssize_t(3)});
+    std::copy(position_rows.data(), position_rows.data() + 3 * vertex_rows, pos_out.mutable_data());
+    auto idx_out = py::array_t<uint32_t>(py::ssize_t(index_count));
+    std::copy(index_array.data(), index_array.data() + index_count, idx_out.mutable_data());
+    py::object uv_result = py::none();
+    float* uv_data = nullptr;
+    if (!uvs.is_none()) {
+        const farray uv_rows_in = as_rows(uvs, 2, "uvs", &uv_rows);
+        if (uv_rows != vertex_rows) throw py::value_error("uvs must have one (u, v) pair per vertex");
+        py::array_t<float> uv_out({vertex_rows, py::ssize_t(2)});
+        std::copy(uv_rows_in.data(), uv_rows_in.data() + 2 * vertex_rows, uv_out.mutable_data());
+        uv_data = uv_out.mutable_data();
+        uv_result = uv_out;
+    }
+    py::array_t<uint32_t> new_index(vertex_rows);
+    // never a NULL for an empty array: emptiness is the library's to report
+    float no_float[3] = {0, 0, 0};
+    uint32_t no_index[3] = {0, 0, 0}, no_map[1] = {0};
+    check(tc_mesh_reorder(vertex_rows ? pos_out.mutable_data() : no_float, vertex_count,
+                          index_count ? idx_out.mutable_data() : no_index, index_count, uv_data,
+                          vertex_rows ? new_index.mutable_data() : no_map));
+    return py::make_tuple(pos_out, idx_out.reshape({py::ssize_t(index_count / 3), py::ssize_t(3)}), uv_result,
+                          new_index);
+}
+
 }  // namespace tcpy

@@ -90,6 +90,10 @@ void bind_library_info(py::module_& m) {
     m.def(
         "status_string", [](int32_t status) { return std::string(tc_status_string(status)); }, py::arg("status"),
         "tc_status_string: the name of a status value.");
+    m.def("mesh_reorder", &mesh_reorder, py::arg("positions"), py::arg("indices"), py::arg("uvs") = py::none(),
+          "tc_mesh_reorder on copies: a mesh renumbered so that neighbours sit near each other in memory, for a "
+          "faster step. Returns (positions, indices, uvs or None, new_index), new_index[i] the new index of old "
+          "vertex i.");
     m.def(
         "cloth_desc_defaults", []() { return desc_to_dict(default_cloth_desc()); },
         "The default tc_cloth_desc as a dict of field name to value.");

@@ -2,6 +2,7 @@
 import numpy as np
 import pytest
 
+import tearcloth as tc
 import tcutil
 
 
@@ -136,6 +137,41 @@ def test_scene_obj_mesh(ctx, scenes_dir):
     nrm = cloth.normals
     np.testing.assert_allclose(np.linalg.norm(nrm, axis=1), 1.0, atol=1e-5)
     # The stretch is left to the next test: with the default solver settings it is not bounded.
+
+
+def test_mesh_reorder_renumbers_the_scene_and_it_hangs_the_same(ctx, scenes_dir):
+    """mesh_reorder: the scene's surface numbered anew (a permutation, every
+    attribute moved with its vertex, the same triangles with their windings),
+    neighbours near each other, and a cloth made from it hangs as the
+    original does."""
+    path = scenes_dir / "cloth_2822.obj"
+    if not path.is_file():
+        pytest.skip(f"{path} is absent (set TC_SCENES_DIR)")
+    x, uv, f = tcutil.read_obj(path)
+    x2, f2, uv2, to = tc.mesh_reorder(x, f, uv)
+    assert np.array_equal(np.sort(to), np.arange(len(x)))
+    np.testing.assert_array_equal(x2[to], x)
+    np.testing.assert_array_equal(uv2[to], uv)
+
+    def canonical(tris):  # each triangle rotated to start at its smallest index
+        r = np.argmin(tris, axis=1)
+        rows = np.stack([tris[np.arange(len(tris)), (r + k) % 3] for k in range(3)], axis=1)
+        return rows[np.lexsort(rows.T[::-1])]
+
+    np.testing.assert_array_equal(canonical(f2), canonical(to[f]))
+    spread = lambda t: np.abs(t.astype(np.int64) - np.roll(t, 1, axis=1)).mean()
+    assert spread(f2) < spread(f) / 5
+    a, b = ctx.create_mesh(x, f, uv), ctx.create_mesh(x2, f2, uv2)
+    top = np.flatnonzero(x[:, 1] > 1.0 - 1e-4)
+    for v in top:
+        a.pin(int(v), x[v])
+        b.pin(int(to[v]), x[v])
+    for _ in range(20):
+        a.step(1 / 60)
+        b.step(1 / 60)
+    np.testing.assert_allclose(b.positions[to], a.positions, atol=1e-4)
+    with pytest.raises(tc.Error):
+        tc.mesh_reorder(x, f[:, :2].reshape(-1), uv)  # not whole triangles
 
 
 def _hang_scene(ctx, scenes_dir, frames, **desc):
