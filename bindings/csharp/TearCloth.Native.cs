@@ -1,4 +1,4 @@
-// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.6)
+// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.7)
 // as P/Invoke declarations and blittable structs, one to one with the header.
 //
 // Everything here is blittable: handles are IntPtr, buffers are raw
@@ -387,6 +387,11 @@ namespace TearCloth
                                                          float* positionsXyz, uint vertexCount,
                                                          uint* indices, uint indexCount,
                                                          float* uvsOrNull, out IntPtr cloth);
+
+        // since 1.7
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_mesh_reorder(float* positionsXyz, uint vertexCount, uint* indices,
+                                                    uint indexCount, float* uvsOrNull, uint* outNewIndexOrNull);
 
         /// <summary>A handle that is not live (also one its context destroyed) is ignored.</summary>
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]

@@ -168,6 +168,36 @@ namespace TearCloth
         }
     }
 
+    /// <summary>What a host may do to a mesh before it becomes a cloth.</summary>
+    public static unsafe class MeshLayout
+    {
+        /// <summary>tc_mesh_reorder: renumbers the mesh in place so that neighbours sit near
+        /// each other in memory (a faster step); the same surface. Call it once on import.</summary>
+        /// <param name="positionsXyz">3 floats a vertex, rewritten</param>
+        /// <param name="indices">3 a triangle, rewritten</param>
+        /// <param name="uvs">2 floats a vertex, rewritten, or empty</param>
+        /// <param name="newIndex">receives the new index of each old vertex, or empty</param>
+        public static void Reorder(Span<float> positionsXyz, Span<uint> indices, Span<float> uvs = default,
+                                   Span<uint> newIndex = default)
+        {
+            if (positionsXyz.Length % 3 != 0)
+                throw new ArgumentException("positionsXyz must hold 3 floats a vertex", nameof(positionsXyz));
+            int vertexCount = positionsXyz.Length / 3;
+            if (uvs.Length != 0 && uvs.Length != 2 * vertexCount)
+                throw new ArgumentException("uvs must be empty or hold 2 floats a vertex", nameof(uvs));
+            if (newIndex.Length != 0 && newIndex.Length != vertexCount)
+                throw new ArgumentException("newIndex must be empty or hold one index a vertex", nameof(newIndex));
+            fixed (float* p = positionsXyz)
+            fixed (uint* i = indices)
+            fixed (float* uv = uvs)
+            fixed (uint* n = newIndex)
+            {
+                Check.Ok(Native.tc_mesh_reorder(p, (uint)vertexCount, i, (uint)indices.Length,
+                                                uvs.Length == 0 ? null : uv, newIndex.Length == 0 ? null : n));
+            }
+        }
+    }
+
     /// <summary>A backend (CUDA device or CPU worker pool) and the cloths made on it.</summary>
     public sealed unsafe class Context : IDisposable
     {

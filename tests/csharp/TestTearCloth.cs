@@ -516,6 +516,56 @@ static unsafe class TestTearCloth
         }
     }
 
+    static void TestMeshReorder()
+    {
+        // A 4 x 4 grid of quads, level, numbered backwards: reordered, the same
+        // surface with every attribute moved with its vertex.
+        const int n = 4, V = (n + 1) * (n + 1);
+        var pos = new float[3 * V];
+        var uvs = new float[2 * V];
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i)
+            {
+                int v = V - 1 - (j * (n + 1) + i);
+                pos[3 * v] = i / (float)n;
+                pos[3 * v + 2] = j / (float)n;
+                uvs[2 * v] = i / (float)n;
+                uvs[2 * v + 1] = j / (float)n;
+            }
+        var tri = new List<uint>();
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+            {
+                uint a = (uint)(V - 1 - (j * (n + 1) + i)), b = a - 1, c = a - 1 - (n + 1), d = a - (n + 1);
+                tri.AddRange(new[] { a, b, c, a, c, d });
+            }
+        float[] pos2 = (float[])pos.Clone(), uvs2 = (float[])uvs.Clone();
+        uint[] tri0 = tri.ToArray(), tri2 = tri.ToArray();
+        var to = new uint[V];
+        MeshLayout.Reorder(pos2, tri2, uvs2, to);
+        bool moved = true;
+        var seen = new bool[V];
+        for (int v = 0; v < V; ++v)
+        {
+            seen[to[v]] = true;
+            for (int k = 0; k < 3; ++k) moved &= pos2[3 * to[v] + k] == pos[3 * v + k];
+            for (int k = 0; k < 2; ++k) moved &= uvs2[2 * to[v] + k] == uvs[2 * v + k];
+        }
+        Check(Array.TrueForAll(seen, x => x), "the new indices are a permutation");
+        Check(moved, "positions and uvs moved with their vertices");
+        var mapped = new uint[tri0.Length];
+        for (int k = 0; k < tri0.Length; ++k) mapped[k] = to[tri0[k]];
+        Check(SameTriangles(tri2, mapped), "the same triangles with their windings");
+        using (var ctx = NewContext())
+        using (var c = Cloth.CreateMesh(ctx, pos2, tri2, uvs2))
+            Check(c.VertexCount == V, "a cloth from the reordered mesh");
+        float[] keep = (float[])pos2.Clone();
+        ThrowsStatus(Status.OutOfRange, null, () => MeshLayout.Reorder(pos2, new uint[] { 0, 1, 99 }),
+                     "an index past the vertices");
+        Check(((ReadOnlySpan<float>)pos2).SequenceEqual(keep), "a refused reorder writes nothing");
+        Throws<ArgumentException>(() => MeshLayout.Reorder(pos2, tri2, new float[3]), "uvs for 1.5 vertices");
+    }
+
     static bool SameTriangles(uint[] a, uint[] b)
     {
         if (a.Length != b.Length) return false;
@@ -1447,6 +1497,7 @@ static unsafe class TestTearCloth
         Run("context", TestContext);
         Run("create grid", TestCreateGrid);
         Run("create mesh", TestCreateMesh);
+        Run("mesh reorder", TestMeshReorder);
         Run("step, gravity and Desc", TestStepGravity);
         Run("pins", TestPins);
         Run("SetPins", TestSetPins);
