@@ -145,11 +145,15 @@ tc_cloth* create_scene_cloth(tc_context* ctx, const tc_cloth_desc& desc, const s
     TriMesh mesh;
     std::string err;
     if (!load_obj(scene_path, mesh, err)) fail(err);
+    // once at import: neighbours near each other in memory, a faster step (the
+    // pins below are found by position, so the new numbering is all there is)
+    TC_CHECK(tc_mesh_reorder(mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
+                             uint32_t(mesh.indices.size()), mesh.uvs.empty() ? nullptr : mesh.uvs.data(), nullptr));
     tc_cloth* cloth = nullptr;
     TC_CHECK(tc_cloth_create_mesh(ctx, &desc, mesh.positions.data(), mesh.vertex_count(), mesh.indices.data(),
                                   uint32_t(mesh.indices.size()), mesh.uvs.empty() ? nullptr : mesh.uvs.data(),
                                   &cloth));
-    std::printf("scene: %s\n", scene_path.c_str());
+    std::printf("scene: %s (reordered for locality)\n", scene_path.c_str());
     return cloth;
 }
 
