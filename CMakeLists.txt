@@ -75,6 +75,7 @@ set(TC_NATIVE_SOURCES
   native/exec/thread_pool.cpp
   native/remesh/knife.cpp
   native/backends/backend_cpu.cpp
+  native/backends/pd_frame_team.cpp
   capi/src/api_library.cpp
   capi/src/api_context.cpp
   capi/src/api_desc.cpp

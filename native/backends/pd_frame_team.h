@@ -31,51 +31,16 @@ inline void team_share(uint32_t n, uint32_t t, uint32_t threads, uint32_t& begin
 // the compiler vectorises: four faces an instruction with SSE), scatter them.
 // The terms are the same function, the same operations, as pd_substeps'
 // face by face, so the results are the same bit for bit; a thin face of a
-// batch is computed again alone (stretch_terms). Hinges stay one by one:
+// batch is computed again alone (stretch_terms). Curved hinges (flat ones
+// are the vertices' stencils, solver/bend_stencil.h) stay one by one:
 // their few operations cost less than their four scattered writes, and
 // batching them measured slower (9k faces, one thread: 46.7 against 43.2 ms
 // a step, best of five).
 constexpr uint32_t kTermBatch = 64;
 
-inline void face_terms_batched(const SubstepView& q, const vec3* xc, uint32_t b, uint32_t e) {
-    alignas(64) float x[9][kTermBatch], d[4][kTermBatch], w[kTermBatch], out[9][kTermBatch];
-    alignas(64) float regular[kTermBatch];  // 1 or 0: a float, since a bool stored from the loop keeps it from vectorising
-    const float smin = q.p.strain_min, smax = q.p.strain_max;
-    for (uint32_t f0 = b; f0 < e; f0 += kTermBatch) {
-        const uint32_t n = e - f0 < kTermBatch ? e - f0 : kTermBatch;
-        for (uint32_t j = 0; j < n; ++j) {
-            const uint32_t f = f0 + j;
-            for (uint32_t k = 0; k < 3; ++k) {
-                const vec3 p = xc[q.faces[3 * f + k]];
-                x[3 * k][j] = p.x;
-                x[3 * k + 1][j] = p.y;
-                x[3 * k + 2][j] = p.z;
-            }
-            for (uint32_t k = 0; k < 4; ++k) d[k][j] = q.dinv[4 * f + k];
-            w[j] = q.fw[f];
-        }
-        for (uint32_t j = 0; j < n; ++j) {
-            const vec3 xs[3] = {{x[0][j], x[1][j], x[2][j]}, {x[3][j], x[4][j], x[5][j]}, {x[6][j], x[7][j], x[8][j]}};
-            const float dj[4] = {d[0][j], d[1][j], d[2][j], d[3][j]};
-            vec3 o[3];
-            regular[j] = stretch_terms_regular(xs, dj, w[j], smin, smax, o) ? 1.0f : 0.0f;
-            for (uint32_t k = 0; k < 3; ++k) {
-                out[3 * k][j] = o[k].x;
-                out[3 * k + 1][j] = o[k].y;
-                out[3 * k + 2][j] = o[k].z;
-            }
-        }
-        for (uint32_t j = 0; j < n; ++j) {
-            const uint32_t f = f0 + j;
-            if (regular[j] == 0.0f) {
-                face_terms(q, xc, f);
-                continue;
-            }
-            for (uint32_t k = 0; k < 3; ++k)
-                q.cforce[q.cslot[3 * f + k]] = vec3{out[3 * k][j], out[3 * k + 1][j], out[3 * k + 2][j]};
-        }
-    }
-}
+// Faces [b, e) of the element phase (pd_frame_team.cpp: there it is also
+// compiled for AVX2 where the loader can choose by the CPU).
+void face_terms_batched(const SubstepView& q, const vec3* xc, uint32_t b, uint32_t e);
 
 inline void run_phase_share(const SubstepView& q, const PhaseStep& s, uint32_t t, uint32_t threads) {
     uint32_t b, e;
