@@ -21,6 +21,15 @@ bool held_by_a_pin(tc::Cloth& c, uint32_t v) {
     return false;
 }
 
+// A scene mesh as a cloth that tears (tear_strain 1.5); null if the scene is
+// not there.
+std::unique_ptr<tc::Cloth> tearing_scene_cloth(tc::Backend& be, const char* name, tc::HostMesh& m) {
+    if (!load_scene(scene_path(name), m)) return nullptr;
+    tc::SolverParams sp;
+    sp.tear_strain = 1.5f;
+    return be.create_cloth(m, sp, tc::CutParams{});
+}
+
 }  // namespace
 
 TEST(Tear, StripPulledApartTearsAcrossThePull) {
@@ -106,10 +115,8 @@ TEST(Tear, APointPullTearsAFlapAlongOneCrackWithoutCrumbs) {
     for (const char* name : {"cloth_2822.obj", "cloth_9022.obj"}) {
         SCOPED_TRACE(name);
         tc::HostMesh m;
-        if (!load_scene(scene_path(name), m)) GTEST_SKIP();
-        tc::SolverParams sp;
-        sp.tear_strain = 1.5f;
-        auto c = be->create_cloth(m, sp, tc::CutParams{});
+        auto c = tearing_scene_cloth(*be, name, m);
+        if (!c) GTEST_SKIP();
         const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
         uint32_t grab = 0;
         for (uint32_t i = 0; i < m.positions.size(); ++i) {
@@ -161,10 +168,8 @@ TEST(Tear, AGrowingPullFromTwoPinnedCornersTearsWithoutSlivers) {
     for (const char* name : {"cloth_2822.obj", "cloth_9022.obj"}) {
         SCOPED_TRACE(name);
         tc::HostMesh m;
-        if (!load_scene(scene_path(name), m)) GTEST_SKIP();
-        tc::SolverParams sp;
-        sp.tear_strain = 1.5f;
-        auto c = be->create_cloth(m, sp, tc::CutParams{});
+        auto c = tearing_scene_cloth(*be, name, m);
+        if (!c) GTEST_SKIP();
         const double area0 = total_area(m.positions, m.faces), face = area0 / (m.faces.size() / 3);
         uint32_t grab = 0, corner[2] = {0, 0};
         for (uint32_t i = 0; i < m.positions.size(); ++i) {
