@@ -356,14 +356,14 @@ TEST_CASE("a cut or tear past max_vertices is refused with TC_ERROR_BUDGET and c
         tc_cloth_desc d = cloth_desc();
         d.tear_strain = 1.12f;
         d.tear_per_step = 56;
-        d.max_vertices = 84;  // the 14 x 4 grid has 75; a tear opens a few at a time
+        d.max_vertices = 95;  // the 14 x 4 grid has 75; a tear opens 5 to 12 at a time (107 after 30 frames without the budget)
         tc_cloth* c = make_grid(ctx, grid_desc(14, 4), &d);
         const float far[3] = {1.4f, 0.485f, -0.085f};
         TC_REQUIRE_OK(tc_cloth_pin(c, 51, far));
         for (int i = 0; i < 30; ++i) {
             const tc_status s = tc_cloth_step(c, 1.0f / 60.0f);
             CHECK((s == TC_OK || s == TC_ERROR_DIVERGED));
-            REQUIRE(vertex_count(c) <= 84u);
+            REQUIRE(vertex_count(c) <= 95u);
             CHECK(all_finite(positions(c)));
         }
         CHECK(vertex_count(c) > 75u);  // it tore, up to the budget
