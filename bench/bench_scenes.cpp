@@ -20,21 +20,8 @@ bool load_scene_mesh(const std::string& path, tc::HostMesh& out, bool reorder) {
         if (m.uvs.size() == 2 * size_t(V)) out.uvs[i] = tc::vec2{m.uvs[2 * i], m.uvs[2 * i + 1]};
     }
     out.faces = m.indices;
-    if (reorder) reorder_for_locality(out);
+    if (reorder) tc::reorder_for_locality(out);
     return true;
-}
-
-void reorder_for_locality(tc::HostMesh& m) {
-    std::vector<uint32_t> new_index, face_order;
-    tc::locality_order(m.positions, m.faces, new_index, face_order);
-    tc::HostMesh r = m;
-    for (size_t i = 0; i < new_index.size(); ++i) {
-        r.positions[new_index[i]] = m.positions[i];
-        r.uvs[new_index[i]] = m.uvs[i];
-    }
-    for (size_t k = 0; k < face_order.size(); ++k)
-        for (int c = 0; c < 3; ++c) r.faces[3 * k + c] = new_index[m.faces[3 * size_t(face_order[k]) + c]];
-    m = std::move(r);
 }
 
 tc::HostMesh grid_with_faces(uint32_t faces) {

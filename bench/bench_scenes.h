@@ -11,10 +11,8 @@
 namespace tcb {
 
 // The scene OBJ (1 m x 1 m in the XY plane); false if the file is missing.
-// reorder: as a host that calls tc_mesh_reorder on import (reorder_for_locality).
+// reorder: as a host that calls tc_mesh_reorder on import (topology/locality_order.h).
 bool load_scene_mesh(const std::string& path, tc::HostMesh& out, bool reorder = false);
-// The mesh renumbered along tc_mesh_reorder's locality order.
-void reorder_for_locality(tc::HostMesh& m);
 
 // A square grid in the XY plane with about `faces` triangles.
 tc::HostMesh grid_with_faces(uint32_t faces);

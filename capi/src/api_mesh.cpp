@@ -1,5 +1,6 @@
 // api_mesh.cpp - what a host may do to a mesh before it becomes a cloth
 // (native/topology/locality_order.h).
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -28,28 +29,27 @@ TC_API tc_status tc_mesh_reorder(float* positions_xyz, uint32_t vertex_count, ui
                 return error(TC_ERROR_NON_FINITE, "tc_mesh_reorder: positions_xyz[" + std::to_string(i) +
                                                       "] is not finite");
         // everything is computed before anything is written
-        std::vector<tc::vec3> x(vertex_count);
+        tc::HostMesh m;
+        m.positions.resize(vertex_count);
         for (uint32_t i = 0; i < vertex_count; ++i)
-            x[i] = tc::vec3{positions_xyz[3 * i], positions_xyz[3 * i + 1], positions_xyz[3 * i + 2]};
-        const std::vector<uint32_t> faces(indices, indices + index_count);
-        std::vector<uint32_t> new_index, face_order;
-        tc::locality_order(x, faces, new_index, face_order);
-        std::vector<float> uv;
-        if (uvs_or_null) uv.assign(uvs_or_null, uvs_or_null + 2 * size_t(vertex_count));
+            m.positions[i] = tc::vec3{positions_xyz[3 * i], positions_xyz[3 * i + 1], positions_xyz[3 * i + 2]};
+        if (uvs_or_null) {
+            m.uvs.resize(vertex_count);
+            for (uint32_t i = 0; i < vertex_count; ++i) m.uvs[i] = tc::vec2{uvs_or_null[2 * i], uvs_or_null[2 * i + 1]};
+        }
+        m.faces.assign(indices, indices + index_count);
+        const std::vector<uint32_t> new_index = tc::reorder_for_locality(m);
         for (uint32_t i = 0; i < vertex_count; ++i) {
-            const uint32_t n = new_index[i];
-            positions_xyz[3 * n] = x[i].x;
-            positions_xyz[3 * n + 1] = x[i].y;
-            positions_xyz[3 * n + 2] = x[i].z;
+            positions_xyz[3 * i] = m.positions[i].x;
+            positions_xyz[3 * i + 1] = m.positions[i].y;
+            positions_xyz[3 * i + 2] = m.positions[i].z;
             if (uvs_or_null) {
-                uvs_or_null[2 * n] = uv[2 * i];
-                uvs_or_null[2 * n + 1] = uv[2 * i + 1];
+                uvs_or_null[2 * i] = m.uvs[i].x;
+                uvs_or_null[2 * i + 1] = m.uvs[i].y;
             }
         }
-        for (size_t k = 0; k < face_order.size(); ++k)
-            for (int c = 0; c < 3; ++c) indices[3 * k + c] = new_index[faces[3 * size_t(face_order[k]) + c]];
-        if (out_new_index_or_null)
-            for (uint32_t i = 0; i < vertex_count; ++i) out_new_index_or_null[i] = new_index[i];
+        std::copy(m.faces.begin(), m.faces.end(), indices);
+        if (out_new_index_or_null) std::copy(new_index.begin(), new_index.end(), out_new_index_or_null);
         return TC_OK;
     });
 }

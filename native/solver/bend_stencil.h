@@ -35,6 +35,11 @@ namespace tc {
 TC_HD TC_INLINE bool hinge_is_flat(const float* hw, const float* hrest, uint32_t e) {
     return hw[e] != 0.0f && hrest[e] == 0.0f;
 }
+// A hinge with weight and rest curvature: projected, its terms gathered
+// through Constraints::hinge_slot.
+TC_HD TC_INLINE bool hinge_is_curved(const float* hw, const float* hrest, uint32_t e) {
+    return hw[e] != 0.0f && hrest[e] != 0.0f;
+}
 
 // Per face, for each of its edges m (opposite corner m): the flat hinge's
 // weight (0 if the edge is a border or its hinge curved), the hinge's K of the

@@ -167,7 +167,7 @@ void build_gather_layout(Ex& ex, const ClothState& s, Constraints& c) {
                 const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
                 for (uint32_t j = 0; j < 3; ++j) {
                     uint32_t e, slot;
-                    if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hw[e] != 0.0f && hrest[e] != 0.0f) ++n;
+                    if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hinge_is_curved(hw, hrest, e)) ++n;
                 }
             }
         hoff[v] = n;
@@ -180,7 +180,7 @@ void build_gather_layout(Ex& ex, const ClothState& s, Constraints& c) {
             const uint32_t cn = corners[i], f = cn / 3, k = cn % 3;
             for (uint32_t j = 0; j < 3; ++j) {
                 uint32_t e, slot;
-                if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hw[e] != 0.0f && hrest[e] != 0.0f)
+                if (hinge_of_corner(face_edges, edge_faces, edges, f, k, j, v, e, slot) && hinge_is_curved(hw, hrest, e))
                     hslot[4 * e + slot] = n++;
             }
         }

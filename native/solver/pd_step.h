@@ -16,6 +16,7 @@
 #include "core/cloth_state.h"
 #include "core/error.h"
 #include "core/params.h"
+#include "solver/bend_stencil.h"
 #include "solver/element_math.h"
 #include "solver/tethers.h"
 
@@ -171,7 +172,7 @@ TC_HD TC_INLINE void face_terms(const SubstepView& q, const vec3* xc, uint32_t f
 
 // Bending terms of edge e, each written where its vertex will gather it.
 TC_HD TC_INLINE void hinge_terms(const SubstepView& q, const vec3* xc, uint32_t e) {
-    if (q.hw[e] == 0.0f || q.hrest[e] == 0.0f) return;  // a boundary edge, or flat: in the vertices' stencil
+    if (!hinge_is_curved(q.hw, q.hrest, e)) return;  // a boundary edge, or flat: in the vertices' stencil
     const vec3 xs[4] = {xc[q.edges[2 * e]], xc[q.edges[2 * e + 1]], xc[q.hopp[2 * e]], xc[q.hopp[2 * e + 1]]};
     vec3 out[4];
     bending_terms(xs, q.hk + 4 * e, q.hrest[e], q.hw[e], out);

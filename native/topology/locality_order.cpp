@@ -54,4 +54,19 @@ void locality_order(const std::vector<vec3>& positions, const std::vector<uint32
     std::stable_sort(face_order.begin(), face_order.end(), [&](uint32_t a, uint32_t b) { return lowest[a] < lowest[b]; });
 }
 
+std::vector<uint32_t> reorder_for_locality(HostMesh& m) {
+    std::vector<uint32_t> new_index, face_order;
+    locality_order(m.positions, m.faces, new_index, face_order);
+    HostMesh r = m;
+    const bool has_uvs = m.uvs.size() == m.positions.size();
+    for (size_t i = 0; i < new_index.size(); ++i) {
+        r.positions[new_index[i]] = m.positions[i];
+        if (has_uvs) r.uvs[new_index[i]] = m.uvs[i];
+    }
+    for (size_t k = 0; k < face_order.size(); ++k)
+        for (int c = 0; c < 3; ++c) r.faces[3 * k + c] = new_index[m.faces[3 * size_t(face_order[k]) + c]];
+    m = std::move(r);
+    return new_index;
+}
+
 }  // namespace tc

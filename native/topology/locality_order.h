@@ -14,11 +14,16 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/host_mesh.h"
 #include "core/math.h"
 
 namespace tc {
 
 void locality_order(const std::vector<vec3>& positions, const std::vector<uint32_t>& faces,
                     std::vector<uint32_t>& new_index, std::vector<uint32_t>& face_order);
+
+// The mesh renumbered in that order (positions, uvs if it has them, faces);
+// returns new_index.
+std::vector<uint32_t> reorder_for_locality(HostMesh& m);
 
 }  // namespace tc
