@@ -7,6 +7,9 @@
 # full run, with compute-sanitizer and the CPU pass.
 #
 #   OUT=gpu-out scripts/gpu_quick.sh
+#   QUICK_STEPS="bench soak" ...   # only some of: capi interop remesh native bench soak
+#                                  # (the build is incremental, so a second call on
+#                                  # a warm machine reuses the first one's)
 set -uo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-gpu-out}
@@ -49,9 +52,11 @@ fi
 note "build: $(( $(date +%s) - t )) s"
 export TC_SCENES_DIR=$SCENES
 status=0
+STEPS=" ${QUICK_STEPS:-capi interop remesh native bench soak} "
 run() {  # name seconds command...
   local name=$1 limit=$2
   shift 2
+  [[ "$STEPS" == *" $name "* ]] || return 0
   local t0=$(date +%s)
   timeout "$limit" "$@" >"$OUT/$name.txt" 2>&1
   local rc=$?
@@ -67,6 +72,6 @@ TC_TEST_BACKEND=cuda run native ${NATIVE_LIMIT:-150} "$BUILD/tests/native/native
 run bench ${BENCH_LIMIT:-200} "$BUILD/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 \
   --sweep-max ${SWEEP_MAX:-1000000} --scenes "$SCENES" --json "$OUT/bench_cuda.json"
 run soak 90 "$BUILD/bench/tearcloth_soak" --backend cuda --scene "$SCENES/cloth_9022.obj" --frames ${SOAK_FRAMES:-2000}
-note "soak: $(tail -3 "$OUT/soak.txt" | tr '\n' ' ')"
+[[ "$STEPS" == *" soak "* ]] && note "soak: $(tail -3 "$OUT/soak.txt" | tr '\n' ' ')"
 note "== done, status $status"
 exit $status
