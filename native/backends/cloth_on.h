@@ -8,6 +8,8 @@
 #include <string>
 
 #include "backends/cloth.h"
+#include "backends/cloth_buffers.h"
+#include "backends/cloth_tethers.h"
 #include "backends/cloth_setup.h"
 #include "core/cloth_state.h"
 #include "core/error.h"
@@ -25,7 +27,7 @@
 #include "solver/vertex_normals.h"
 #include "tear/find_tear.h"
 #include "tear/smallest_new_piece.h"
-#include "tear/tear_end.h"
+#include "tear/tear_knife.h"
 #include "topology/build_topology.h"
 #include "topology/connected_pieces.h"
 #include "topology/new_pieces.h"
@@ -82,8 +84,8 @@ class ClothOn final : public Cloth {
         Constraints con;   // the constraints before new rest frames replaced them
         CrackTips::Saved tips;
         uint64_t version;
-        uint32_t tears, melts, fresh_limit, tethers_kept_ids;
-        bool tethers_dirty, tethers_cut;
+        uint32_t tears, melts, fresh_limit;
+        typename ClothTethers<Ex>::Due tethers;
         float tear_budget;
         vec3 refused_start;
     };
@@ -132,7 +134,9 @@ public:
         Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
         SolverParams local = sp_;
         local.ground_height -= anchor_.y;
-        const Tethers* teth = tethers();  // timed on its own (last_tether_seconds); a failure changes nothing
+        bool new_tethers = false;  // timed on their own (last_tether_seconds); a failure changes nothing
+        const Tethers* teth = tethers_.for_step(ex_, st_, sp_.tether_scale > 0.0f, new_tethers);
+        if (new_tethers) ++version_;
         ex_.stamp(kStepBegin);
         pd_begin(ex_, st_, scratch_);  // keeps x and v for a rollback
         StepUndo undo = begin_undo();
@@ -186,47 +190,14 @@ public:
             replace_constraints(build_constraints(ex_, st_, sp_), undo);  // the shrink's new frames
         if (due != kHeatNothing) {
             ++version_;
-            tethers_dirty_ = true;  // new topology, or the paths shrank
+            tethers_.pins_changed();  // new topology, or the paths shrank
         }
         ex_.stamp(kHeatEnd);
         heat_seconds_ = ex_.seconds(kHeatBegin, kHeatEnd);
     }
-    // The tethers of the current pins and topology: rebuilt when the pins
-    // or the rest lengths changed, repaired after cuts and tears; null when
-    // the cloth has none.
-    const Tethers* tethers() {
-        tether_seconds_ = 0;
-        if (sp_.tether_scale <= 0.0f) return nullptr;
-        if (tethers_dirty_ || tethers_cut_) {
-            ex_.stamp(kTethersBegin);
-            if (tethers_dirty_) {
-                tethers_on_ = ex_.reduce_max(st_.pinned.data(), st_.vertex_count) != 0;
-                if (tethers_on_) tethers_ = build_tethers(ex_, st_);
-            } else if (tethers_on_) {
-                tethers_ = repair_tethers(ex_, st_, tethers_, tethers_kept_ids_);
-            }
-            tethers_dirty_ = tethers_cut_ = false;
-            ++version_;
-            ex_.stamp(kTethersEnd);
-            tether_seconds_ = ex_.seconds(kTethersBegin, kTethersEnd);
-        }
-        return tethers_on_ ? &tethers_ : nullptr;
-    }
-    // A cut or tear kept the ids of the first kept_ids vertices: the next
-    // step repairs the tethers from the ones before it (from the first such
-    // change when several come between steps).
-    void tethers_cut(uint32_t kept_ids) {
-        if (!tether_repair_) {
-            tethers_dirty_ = true;
-            return;
-        }
-        if (!tethers_cut_) tethers_kept_ids_ = kept_ids;
-        tethers_cut_ = true;
-    }
-
     uint32_t melts() const override { return melts_; }
-    double last_tether_seconds() const override { return tether_seconds_; }
-    void set_tether_repair(bool on) override { tether_repair_ = on; }
+    double last_tether_seconds() const override { return tethers_.last_seconds(); }
+    void set_tether_repair(bool on) override { tethers_.set_repair(on); }
     double last_heat_seconds() const override { return heat_seconds_; }
 
     void set_heat_sources(const std::vector<HeatSource>& world) override {
@@ -252,12 +223,12 @@ public:
         for (uint32_t i = 0; i < sp_.tear_per_step && tear_budget_ >= step; ++i) {
             Knife knife;
             int from = -1;
-            const Held held = tethers_on_ ? Held{tethers_.anchor.data(), uint32_t(tethers_.anchor.size())} : Held{};
-            if (!loaded_tip(held, step, knife, from) &&
+            const Held held = tethers_.held();
+            if (!loaded_tip_knife(ex_, st_, tips_, held, sp_.tear_strain, step, knife, from) &&
                 !find_new_tear(ex_, st_, sp_.tear_strain, fresh_limit_, held, step, knife))
                 break;
             if (from < 0 && same_point(knife.given.front(), refused_start_)) break;  // refused before
-            fit_tear_ends(knife);
+            fit_tear_ends(ex_, st_, knife);
             const uint32_t pair = tips_.free_pair();
             CutResult r;
             try {
@@ -279,50 +250,8 @@ public:
             tear_budget_ -= step;
             ++version_;
             ++tears_;
-            tethers_cut(kept_ids);
+            tethers_.cut(kept_ids);
         }
-    }
-    // A crack from a vertex ends where tear_end says, about a step on; a new
-    // slit inside the cloth has two free ends, each fitted so from its centre
-    // half a step on either side (a slit end a hair from an edge crossing of
-    // its own made a 9.45 degree face by the border of cloth_9022).
-    void fit_tear_ends(Knife& knife) {
-        const vec3 start = knife.given.front(), ahead = knife.given.back() - start;
-        const vec3 blade = (knife.b[0] - knife.a[0]) * 0.5f;
-        const float step = length(ahead), bl = length(blade);
-        if (!(step > 0.0f) || !(bl > 0.0f)) return;
-        const vec3 dir = ahead * (1.0f / step), normal = blade * (1.0f / bl);
-        const uint32_t from = knife.start_vertex;
-        vec3 pts[2] = {start, vec3{}};
-        if (from != kNone) {
-            pts[1] = tear_end(ex_, st_, start, dir, normal, step);
-        } else {
-            const vec3 centre = start + ahead * 0.5f;
-            pts[0] = tear_end(ex_, st_, centre, dir * -1.0f, normal, 0.5f * step);
-            pts[1] = tear_end(ex_, st_, centre, dir, normal, 0.5f * step);
-        }
-        knife = knife_from_blade(pts, 2, blade);
-        knife.start_vertex = from;
-    }
-    // The crack tip loaded most past tear_strain, as a knife from its vertex
-    // along its tear line; false if none is.
-    bool loaded_tip(Held held, float step, Knife& knife, int& slot) {
-        Array<TipLoad> loads(ex_.memory(), CrackTips::kSlots);
-        tip_loads(ex_, st_, tips_.slots(), CrackTips::kSlots, held, loads.data());
-        const std::vector<TipLoad> h = loads.to_vector();
-        float best = sp_.tear_strain;
-        slot = -1;
-        for (uint32_t s = 0; s < CrackTips::kSlots; ++s)
-            if (tips_.live(s) && h[s].stretch > best) {
-                best = h[s].stretch;
-                slot = int(s);
-            }
-        if (slot < 0) return false;
-        const TipLoad& t = h[slot];
-        const vec3 pts[2] = {t.at, t.at + t.line * step};
-        knife = knife_from_blade(pts, 2, t.normal * step);
-        knife.start_vertex = t.vertex;
-        return true;
     }
     uint32_t tears() const override { return tears_; }
     uint32_t cuts() const override { return cuts_; }
@@ -334,7 +263,7 @@ public:
         const vec3 target = world_target - anchor_;
         // a pin moved to a new target keeps its tethers (hosts move pins
         // every frame); a new pin changes them
-        if (!read_one(st_.pinned, i)) tethers_dirty_ = true;
+        if (!read_one(st_.pinned, i)) tethers_.pins_changed();
         write_one(st_.pin_target, i, target);
         write_one(st_.pinned, i, 1u);
         write_one(st_.x, i, target);
@@ -367,10 +296,10 @@ public:
             v[i] = vec3{0.0f, 0.0f, 0.0f};
         });
         // as pin(): moved pins keep their tethers, new ones change them
-        if (read_one(fresh, 0)) tethers_dirty_ = true;
+        if (read_one(fresh, 0)) tethers_.pins_changed();
     }
     void unpin(uint32_t i) override {
-        if (read_one(st_.pinned, i)) tethers_dirty_ = true;
+        if (read_one(st_.pinned, i)) tethers_.pins_changed();
         write_one(st_.pinned, i, 0u);
     }
     void pull(uint32_t i, vec3 f) override { write_one(st_.force, i, f); }
@@ -388,72 +317,10 @@ public:
         vertex_normals(ex_, st_, n.data());
         n.download(out, st_.vertex_count);
     }
-    MappedBuffers map_buffers() override {
-        const uint32_t V = st_.vertex_count;
-        if (mapped_x_.size() != V) {
-            mapped_x_ = Array<vec3>(ex_.memory(), V);
-            mapped_n_ = Array<vec3>(ex_.memory(), V);
-        }
-        const vec3* x = st_.x.data();
-        vec3* world = mapped_x_.data();
-        const vec3 anchor = anchor_;
-        ex_.for_each(V, [=] TC_HD(uint32_t i) { world[i] = x[i] + anchor; });
-        vertex_normals(ex_, st_, mapped_n_.data());
-        MappedBuffers m;
-        m.positions = mapped_x_.data();
-        m.normals = mapped_n_.data();
-        m.indices = st_.faces.data();
-        m.vertex_count = V;
-        m.face_count = st_.face_count;
-        m.device = Ex::is_device;
-        if constexpr (Ex::is_device) {
-            m.stream = static_cast<void*>(ex_.stream());
-            m.device_ordinal = ex_.device();
-        }
-        return m;
-    }
-    uint32_t add_render_target(const RenderTargetDesc& d) override {
-        if constexpr (Ex::is_device) {
-            if (!targets_) targets_ = make_cuda_render_targets(ex_.device(), static_cast<void*>(ex_.stream()));
-            const uint32_t id = targets_->add(d);
-            try {
-                write_render_targets();  // the buffer holds the cloth from now on
-            } catch (...) {
-                targets_->remove(id);
-                throw;
-            }
-            return id;
-        } else {
-            (void)d;
-            fail(Status::backend_unavailable,
-                 "tc_cloth_add_render_target: render targets need the CUDA backend; on the CPU backend "
-                 "tc_cloth_map_buffers gives host pointers to upload from");
-        }
-    }
-    void remove_render_target(uint32_t id) override {
-        if (!targets_) fail(Status::out_of_range, "tc_cloth_remove_render_target: the cloth has no render targets");
-        targets_->remove(id);
-    }
-    // GL targets are unmapped after the writes, on the stream; external
-    // memory has no such order, so the host waits for the writes.
-    void write_render_targets() override {
-        if (!targets_ || targets_->empty()) return;
-        const uint32_t V = st_.vertex_count;
-        if (render_n_.size() != V) render_n_ = Array<vec3>(ex_.memory(), V);
-        vertex_normals(ex_, st_, render_n_.data());
-        const std::vector<RenderTargetView> views = targets_->map();
-        try {
-            write_render_views(ex_, views, V, st_.x.data(), anchor_, render_n_.data());
-        } catch (...) {
-            try {
-                targets_->unmap();
-            } catch (...) {
-            }
-            throw;
-        }
-        targets_->unmap();
-        if (targets_->has_external()) ex_.sync();
-    }
+    MappedBuffers map_buffers() override { return buffers_.map(ex_, st_, anchor_); }
+    uint32_t add_render_target(const RenderTargetDesc& d) override { return buffers_.add_target(ex_, st_, anchor_, d); }
+    void remove_render_target(uint32_t id) override { buffers_.remove_target(id); }
+    void write_render_targets() override { buffers_.write_targets(ex_, st_, anchor_); }
     void read_uvs(vec2* out) const override { st_.uv.download(out, st_.vertex_count); }
     void read_indices(uint32_t* out) const override { st_.faces.download(out, 3 * size_t(st_.face_count)); }
     void read_mesh(vec3* x, vec3* normals, vec2* uv, uint32_t* indices) override {
@@ -542,7 +409,7 @@ public:
         ++cuts_;
         faces_cut_total_ += r.faces_cut;
         ++version_;
-        tethers_cut(kept_ids);
+        tethers_.cut(kept_ids);
         try {
             write_render_targets();
         } catch (const Error& e) {
@@ -589,9 +456,9 @@ public:
         s.mass = st_.con.mass.to_vector();
         s.temperature = st_.temperature.to_vector();
         s.shrink = st_.shrink.to_vector();
-        if (tethers_on_ && !tethers_dirty_ && !tethers_cut_) {
-            s.tether_anchor = tethers_.anchor.to_vector();
-            s.tether_length = tethers_.length.to_vector();
+        if (const Tethers* t = tethers_.current()) {
+            s.tether_anchor = t->anchor.to_vector();
+            s.tether_length = t->length.to_vector();
         }
         return s;
     }
@@ -604,9 +471,7 @@ private:
         u.tears = tears_;
         u.melts = melts_;
         u.fresh_limit = fresh_limit_;
-        u.tethers_kept_ids = tethers_kept_ids_;
-        u.tethers_dirty = tethers_dirty_;
-        u.tethers_cut = tethers_cut_;
+        u.tethers = tethers_.due();
         u.tear_budget = tear_budget_;
         u.refused_start = refused_start_;
         return u;
@@ -656,9 +521,7 @@ private:
         tears_ = u.tears;
         melts_ = u.melts;
         fresh_limit_ = u.fresh_limit;
-        tethers_kept_ids_ = u.tethers_kept_ids;
-        tethers_dirty_ = u.tethers_dirty;
-        tethers_cut_ = u.tethers_cut;
+        tethers_.restore(u.tethers);
         tear_budget_ = u.tear_budget;
         refused_start_ = u.refused_start;
     }
@@ -722,11 +585,7 @@ private:
     size_t heat_source_count_ = 0;
     Array<uint32_t> heat_flags_;
     bool heat_on_ = false;
-    Tethers tethers_;
-    bool tethers_dirty_ = true, tethers_on_ = false;
-    bool tethers_cut_ = false, tether_repair_ = true;  // see tethers_cut()
-    uint32_t tethers_kept_ids_ = 0;
-    double tether_seconds_ = 0;
+    ClothTethers<Ex> tethers_;
     uint32_t melts_ = 0;
     double heat_seconds_ = 0;
     CrackTips tips_;
@@ -737,9 +596,7 @@ private:
     uint32_t created_vertices_;  // ... and the vertex count
     float rest_diagonal_;        // the rest shape's bounding-box diagonal at creation
     float tear_budget_ = 0.0f;   // crack length the tears may still run this step
-    Array<vec3> mapped_x_, mapped_n_;  // map_buffers' world positions and normals
-    Array<vec3> render_n_;             // the normals written into the render targets
-    std::unique_ptr<RenderTargets> targets_;
+    ClothBuffers<Ex> buffers_;   // map_buffers and the render targets
     vec3 refused_start_{1e30f, 1e30f, 1e30f};  // where a new crack was last refused
 };
 
