@@ -82,7 +82,7 @@ struct SubstepView {
     const uint32_t* tether_anchor;  // null: no tethers
     const float* tether_length;
     float tether_scale;
-    uint32_t V, F, E;
+    uint32_t V, F, E;  // E: the edges whose hinges the element phase visits (0 or all)
     SolverParams p;
     Colliders col;
     float dt, inv_dt2, keep;
@@ -126,7 +126,10 @@ inline SubstepView substep_view(ClothState& st, StepScratch& w, const SolverPara
     q.bad = w.bad.data();
     q.V = st.vertex_count;
     q.F = st.face_count;
-    q.E = st.topo.edge_count;
+    // the edges the element phase visits: none where no hinge is curved (a
+    // flat rest shape: every hinge is in the vertices' stencils), which on
+    // the CPU was a third of a step spent skipping them (9k faces)
+    q.E = st.con.hinge_terms ? st.topo.edge_count : 0u;
     q.p = p;
     q.col = col;
     q.dt = dt;
@@ -198,11 +201,19 @@ TC_HD TC_INLINE void vertex_update(const SubstepView& q, const vec3* xc, const v
         return;
     }
     const float mi = q.mass[i] * q.inv_dt2;
-    vec3 r = (q.s[i] - xc[i]) * mi;
-    for (uint32_t n = q.coff[i]; n < q.coff[i + 1]; ++n) r += q.cforce[n];
-    for (uint32_t n = q.hoff[i]; n < q.hoff[i + 1]; ++n) r += q.hforce[n];
-    const uint32_t b = 3 * q.coff[i] + i;  // the flat hinges (bend_stencil.h)
-    for (uint32_t n = b; n < b + q.bcount[i]; ++n) r += xc[q.bvert[n]] * q.bweight[n];
+    // four sums, not one: a single chain of some twenty dependent adds is
+    // what a vertex's time went on (9k faces, 2 threads)
+    vec3 rc = (q.s[i] - xc[i]) * mi, rh{0.0f, 0.0f, 0.0f}, rb0{0.0f, 0.0f, 0.0f}, rb1{0.0f, 0.0f, 0.0f};
+    for (uint32_t n = q.coff[i]; n < q.coff[i + 1]; ++n) rc += q.cforce[n];
+    for (uint32_t n = q.hoff[i]; n < q.hoff[i + 1]; ++n) rh += q.hforce[n];
+    const uint32_t b = 3 * q.coff[i] + i, be = b + q.bcount[i];  // the flat hinges (bend_stencil.h)
+    uint32_t n = b;
+    for (; n + 1 < be; n += 2) {
+        rb0 += xc[q.bvert[n]] * q.bweight[n];
+        rb1 += xc[q.bvert[n + 1]] * q.bweight[n + 1];
+    }
+    if (n < be) rb0 += xc[q.bvert[n]] * q.bweight[n];
+    const vec3 r = (rc + rh) + (rb0 + rb1);
     const float d = mi + q.diag[i];
     const vec3 jac = d > 0.0f ? xc[i] + r * (1.0f / d) : xc[i];
     const vec3 blended = (jac - xc[i]) * (om * q.p.relaxation) + (xc[i] - xp[i]) * om + xp[i];
