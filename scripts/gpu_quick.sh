@@ -7,7 +7,8 @@
 # full run, with compute-sanitizer and the CPU pass.
 #
 #   OUT=gpu-out scripts/gpu_quick.sh
-#   QUICK_STEPS="bench soak" ...   # only some of: capi interop remesh native bench soak
+#   QUICK_STEPS="bench soak" ...   # only some of: capi interop remesh native bench
+#                                  # bench_files_order baseline soak
 #                                  # (the build is incremental, so a second call on
 #                                  # a warm machine reuses the first one's)
 set -uo pipefail
@@ -71,6 +72,24 @@ TC_TEST_BACKEND=cuda run remesh ${REMESH_LIMIT:-240} "$BUILD/tests/remesh/remesh
 TC_TEST_BACKEND=cuda run native ${NATIVE_LIMIT:-150} "$BUILD/tests/native/native_tests" --gtest_filter="${NATIVE_FILTER:-*}"
 run bench ${BENCH_LIMIT:-200} "$BUILD/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 \
   --sweep-max ${SWEEP_MAX:-1000000} --scenes "$SCENES" --json "$OUT/bench_cuda.json"
+# BASELINE_DIR: an older tree (git archive of a commit) whose bench runs
+# beside this one's, same card, same arguments: bench_base.json
+if [ -n "${BASELINE_DIR:-}" ] && [[ "$STEPS" == *" baseline "* ]]; then
+  t=$(date +%s)
+  if (cd "$BASELINE_DIR" && cmake -S . -B build-base -G Ninja -DCMAKE_BUILD_TYPE=Release -DTC_WITH_CUDA=ON \
+        -DTC_CUDA_ARCHITECTURES=native -DTC_DEPS_DIR="$DEPS" -DTC_SCENES_DIR="$SCENES" -DTC_BUILD_PYTHON=OFF \
+        -DTC_BUILD_CSHARP=OFF && cmake --build build-base -j "$(nproc)" --target tearcloth_bench) >"$log" 2>&1; then
+    note "baseline build: $(( $(date +%s) - t )) s"
+    run baseline ${BENCH_LIMIT:-200} "$BASELINE_DIR/build-base/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 \
+      --sweep-max ${SWEEP_MAX:-1000000} --scenes "$SCENES" --json "$OUT/bench_base.json"
+  else
+    note "BASELINE BUILD FAILED"
+    grep -E "error|Error" -A3 "$log" | head -20 >>"$s"
+  fi
+fi
+# the bench once more with the files' order, to part the reordering's share
+run bench_files_order ${BENCH_LIMIT:-200} "$BUILD/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 \
+  --sweep-max ${SWEEP_MAX:-1000000} --scenes "$SCENES" --no-reorder --json "$OUT/bench_files_order.json"
 run soak 90 "$BUILD/bench/tearcloth_soak" --backend cuda --scene "$SCENES/cloth_9022.obj" --frames ${SOAK_FRAMES:-2000}
 [[ "$STEPS" == *" soak "* ]] && note "soak: $(tail -3 "$OUT/soak.txt" | tr '\n' ' ')"
 note "== done, status $status"

@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/memory.h"
 #include "exec/stamps.h"
+#include "exec/team_sync.h"
 #include "exec/thread_pool.h"
 
 namespace tc {
@@ -114,6 +115,15 @@ public:
         // arrived at the first barrier, so no thread takes two: each of the
         // n chunks runs on its own thread
         pool_.run(n, [&](uint32_t t) { f(t, n); });
+    }
+
+    // Calls f(t, n, sync) on each of the n = threads() threads at once,
+    // sync.wait() a barrier between them (exec/team_sync.h): the same call
+    // as CudaExec's, whose team is one block.
+    template <class F>
+    void run_small_team(const F& f) {
+        TeamBarrier barrier{uint32_t(threads_)};
+        run_team([&](uint32_t t, uint32_t n) { f(t, n, TeamSync{&barrier}); });
     }
 
     // The same as exclusive_scan without reading the total back (that costs

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "exec/team_sync.h"
 #include "core/memory.h"
 #include "exec/stamps.h"
 
@@ -128,6 +129,14 @@ __global__ void tc_for_each_kernel(uint32_t n, F f) {
     if (i < n) f(i);
 }
 
+// One block: a small team (exec/team_sync.h). At most 64 registers a
+// thread, so that the block's 1024 threads fit on one multiprocessor.
+constexpr uint32_t kSmallTeam = 1024;
+template <class F>
+__global__ void __launch_bounds__(kSmallTeam) tc_small_team_kernel(F f) {
+    f(threadIdx.x, blockDim.x, TeamSync{});
+}
+
 __global__ inline void tc_scan_total_kernel(const uint32_t* last_in, const uint32_t* last_out, uint32_t* total) {
     *total = *last_in + *last_out;
 }
@@ -165,6 +174,15 @@ public:
         constexpr uint32_t block = 256;
         ++launches_;
         tc_for_each_kernel<<<(n + block - 1) / block, block, 0, stream_>>>(n, f);
+        TC_CUDA(cudaGetLastError());
+    }
+
+    // Calls f(t, n, sync) on the n threads of one block, sync.wait() the
+    // block's barrier (exec/team_sync.h).
+    template <class F>
+    void run_small_team(const F& f) {
+        ++launches_;
+        tc_small_team_kernel<<<1, kSmallTeam, 0, stream_>>>(f);
         TC_CUDA(cudaGetLastError());
     }
 

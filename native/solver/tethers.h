@@ -22,6 +22,7 @@
 
 #include "core/cloth_state.h"
 #include "exec/atomics.h"
+#include "exec/team_sync.h"
 
 namespace tc {
 
@@ -115,12 +116,37 @@ TC_HD TC_INLINE void relax_list_neighbours(const RelaxView& w, const uint32_t* l
     }
 }
 
+// One sweep of relax over list's entries k = t, t + n, ... of a team of n
+// threads (the three passes, a barrier after each, then the lists' lengths
+// moved on).
+TC_HD TC_INLINE void relax_sweep(const RelaxView& w, const uint32_t* list, uint32_t* next, uint32_t t, uint32_t n,
+                                 TeamSync sync) {
+    const uint32_t m = w.count[0];
+    for (uint32_t k = t; k < m; k += n) relax_propose(w, list, k);
+    sync.wait();
+    for (uint32_t k = t; k < m; k += n) relax_apply(w, list, k);
+    sync.wait();
+    for (uint32_t k = t; k < m; k += n) relax_list_neighbours(w, list, next, k);
+    sync.wait();
+    if (t == 0) {
+        w.count[0] = w.count[1];
+        w.count[1] = 0u;
+    }
+    sync.wait();
+}
+
 // Sweeps from t (upper bounds, each realised by a path) until no vertex
 // improves. Each sweep looks only at a worklist: the neighbours of the
 // vertices the last sweep improved (the first looks at every vertex), so a
 // repair costs what the cut broke, not the cloth's size. A sweep reads the
 // old values and writes the new ones in a second pass (Jacobi), so that the
 // list's order, which the atomics make, changes nothing.
+//
+// The first sweep runs over the whole grid; the rest, whose lists are a
+// front of a few hundred vertices a sweep for as many sweeps as the longest
+// new path has edges, run in one small team (exec/team_sync.h: one block on
+// the GPU) that reads the list's length itself: no launch and no host sync
+// a sweep (they were four launches a sweep and a sync every 16).
 template <class Ex>
 void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
     Memory& mem = ex.memory();
@@ -133,40 +159,32 @@ void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
                       cl,                  t.anchor.data(),               t.parent.data(),        t.length.data(),
                       new_anchor.data(),   new_parent.data(),             improved.data(),        new_length.data(),
                       listed.data(),       counts.data()};
-    uint32_t* lists[2] = {list_a.data(), list_b.data()};
+    uint32_t* list = list_a.data();
+    uint32_t* next = list_b.data();
     {
-        uint32_t* first = lists[0];
         uint32_t* count = w.count;
         ex.for_each(V, [=] TC_HD(uint32_t v) {
-            first[v] = v;
+            list[v] = v;
             if (v == 0) {
                 count[0] = V;
                 count[1] = 0;
             }
         });
     }
-    // the list's length lives in the backend's memory: the CPU reads it for
-    // free, a GPU launches over every vertex and its threads past the end
-    // return, and the host looks every 16 sweeps (one sync)
-    uint32_t n = V;
-    for (uint32_t sweep = 0; sweep < V + 1; ++sweep) {
-        const uint32_t* list = lists[sweep & 1u];
-        uint32_t* next = lists[(sweep & 1u) ^ 1u];
-        ex.for_each(n, [=] TC_HD(uint32_t k) { relax_propose(w, list, k); });
-        ex.for_each(n, [=] TC_HD(uint32_t k) { relax_apply(w, list, k); });
-        ex.for_each(n, [=] TC_HD(uint32_t k) { relax_list_neighbours(w, list, next, k); });
-        uint32_t* count = w.count;
-        ex.for_each(1, [=] TC_HD(uint32_t) {
-            count[0] = count[1];
-            count[1] = 0u;
-        });
-        if (!Ex::is_device) {
-            n = ex.read(count);
-            if (n == 0) break;
-        } else if ((sweep % 16u) == 15u && ex.read(count) == 0) {
-            break;
+    ex.for_each(V, [=] TC_HD(uint32_t k) { relax_propose(w, list, k); });
+    ex.for_each(V, [=] TC_HD(uint32_t k) { relax_apply(w, list, k); });
+    ex.for_each(V, [=] TC_HD(uint32_t k) { relax_list_neighbours(w, list, next, k); });
+    ex.run_small_team([=] TC_HD(uint32_t tid, uint32_t n, TeamSync sync) {
+        if (tid == 0) {
+            w.count[0] = w.count[1];
+            w.count[1] = 0u;
         }
-    }
+        sync.wait();
+        uint32_t* lists[2] = {next, list};  // the first sweep wrote next
+        // Bellman-Ford ends within V sweeps; the bound only guards the loop
+        for (uint32_t sweep = 0; sweep < V && w.count[0] != 0u; ++sweep)
+            relax_sweep(w, lists[sweep & 1u], lists[(sweep & 1u) ^ 1u], tid, n, sync);
+    });
 }
 
 inline Tethers allocate(Memory& mem, uint32_t V) {
