@@ -27,12 +27,11 @@ public:
     size_t bytes_in_use() const { return in_use_; }
     size_t peak_bytes() const { return peak_; }
     void reset_peak() { peak_ = in_use_; }
-    // Times the host has waited for this space's work so far (a copy in or
-    // out, a value read back, a finish). Both backends count the same calls,
-    // so the CPU's count is the GPU's host syncs for the same work, except
-    // where the code asks Ex::is_device (the tethers' sweeps read their list
-    // on the CPU every sweep, on a GPU every 16th). The bench reports it per
-    // cut and per step.
+    // Times the host has waited for this space's work so far (a copy out, a
+    // value read back, a finish; a copy in only from page-locked memory).
+    // Both backends count the same calls, so the CPU's count is the GPU's
+    // host syncs for the same work. The bench reports it per cut and per
+    // step.
     uint64_t host_waits() const { return waits_; }
     void count_wait() const { ++waits_; }
     // Throws tc::Error(Status::out_of_memory) when the space is exhausted
@@ -43,6 +42,8 @@ public:
         return allocate_bytes(bytes);
     }
     virtual void deallocate(void* p) noexcept = 0;
+    // A copy in, ordered after the work queued before it; host_src may be
+    // reused as soon as it returns.
     virtual void to_space(void* dst, const void* host_src, size_t bytes) = 0;
     virtual void to_host(void* host_dst, const void* src, size_t bytes) const = 0;
     // A copy to the host that may still be running on return; finish() waits

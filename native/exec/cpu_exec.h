@@ -39,10 +39,8 @@ public:
         count_free(bytes);
         std::free(b);
     }
-    void to_space(void* dst, const void* src, size_t bytes) override {
-        count_wait();
-        std::memcpy(dst, src, bytes);
-    }
+    // no wait counted: a GPU's copy in from pageable memory has none
+    void to_space(void* dst, const void* src, size_t bytes) override { std::memcpy(dst, src, bytes); }
     void to_host(void* dst, const void* src, size_t bytes) const override {
         count_wait();
         std::memcpy(dst, src, bytes);

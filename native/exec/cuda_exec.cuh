@@ -77,8 +77,14 @@ public:
             cudaFree(p);
         }
     }
+    // From pageable memory (what hosts and the library's own vectors hand
+    // in) CUDA stages the bytes before cudaMemcpyAsync returns, so the
+    // source may be reused at once and the host need not wait for the
+    // stream; from page-locked (or managed) memory the copy reads the source
+    // later, so there the host waits for it.
     void to_space(void* dst, const void* src, size_t bytes) override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_));
+        if (source_is_pageable(src)) return;
         count_wait();
         TC_CUDA(cudaStreamSynchronize(stream_));
     }
@@ -102,6 +108,14 @@ public:
     size_t cached_bytes() const { return cached_bytes_; }
 
 private:
+    static bool source_is_pageable(const void* p) {
+        cudaPointerAttributes a{};
+        if (cudaPointerGetAttributes(&a, p) != cudaSuccess) {
+            cudaGetLastError();
+            return false;  // unknown: wait, as before
+        }
+        return a.type == cudaMemoryTypeUnregistered;
+    }
     static size_t bin_size(size_t bytes) {
         size_t b = bytes < 256 ? 256 : bytes;
         size_t octave = 256;

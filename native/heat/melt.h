@@ -66,7 +66,8 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
     codes_from_crossings(ex, st, status, param, st.rest.data(), SegmentsView{nullptr, nullptr, 0}, margin, code.data(),
                          face_bary.data(), edge_bits.data());
     const CutInfo ci{status, param, edge_bits.data(), code.data(), face_bary.data()};
-    RefinedMesh rm = refine_mesh(ex, st, ci, nullptr, nullptr, cp.face_limit(), cp.vertex_limit());
+    RefinedMesh rm = refine_mesh(ex, st, ci, refine_offsets(ex, st, ci), nullptr, nullptr, cp.face_limit(),
+                                 cp.vertex_limit());
 
     Array<uint32_t> keep(mem, rm.face_count);
     uint32_t* kept = keep.data();

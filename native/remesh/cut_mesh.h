@@ -148,22 +148,6 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     return c;
 }
 
-// The faces the cut goes through or along: the count a cut reports.
-template <class Ex>
-uint32_t count_cut_faces(Ex& ex, const ClothState& st, const Crossings& c) {
-    const uint32_t F = st.face_count;
-    Array<uint32_t> cut(ex.memory(), F);
-    uint32_t* is_cut = cut.data();
-    const uint32_t* code = c.face_code.data();
-    const uint32_t* face_edges = st.topo.face_edges.data();
-    const uint32_t* along = c.edge_bits.data();
-    ex.for_each(F, [=] TC_HD(uint32_t f) {
-        const bool on_edge = along[face_edges[3 * f]] | along[face_edges[3 * f + 1]] | along[face_edges[3 * f + 2]];
-        is_cut[f] = (FaceCode::has_inner_cut(code[f]) || on_edge) ? 1u : 0u;
-    });
-    return ex.reduce_sum(is_cut, F);
-}
-
 // The new state's vertices: each copies the refined vertex it came from; a
 // pull force stays on the original vertex only, pins on every copy. The
 // vertex budget has its last word here, where the opened nodes have copies.
@@ -205,7 +189,7 @@ CutTimings cut_timings(Ex& ex, bool cut_something) {
     tm.crossings = ex.seconds(kCutBegin, kCutCrossings);
     tm.cutinfo = ex.seconds(kCutCrossings, kCutInfo);
     if (!cut_something) {
-        tm.total = ex.seconds(kCutBegin, kCutInfo);
+        tm.total = ex.seconds(kCutBegin, kCutCounts);
         return tm;
     }
     tm.counts_scans = ex.seconds(kCutInfo, kCutCounts);
@@ -227,14 +211,17 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const KnifeArrays k = upload_knife(ex, knife, inner);
     const SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q);
     Crossings c = find_crossings(ex, st, knife, k, segs, rest_space, cp, slide);
-    const uint32_t faces_cut = count_cut_faces(ex, st, c);
     ex.stamp(kCutInfo);
+    // the new sizes and the faces cut (the count a cut reports), in one read
+    const RefineOffsets ro = refine_offsets(ex, st, c.info());
+    const uint32_t faces_cut = ro.totals.cut;
+    ex.stamp(kCutCounts);
     if (faces_cut == 0) {
         tm = cut_timings(ex, false);
         return res;  // the knife missed: nothing changes
     }
 
-    RefinedMesh rm = refine_mesh(ex, st, c.info(), tips_out, &c.snapped, cp.face_limit(), cp.vertex_limit());
+    RefinedMesh rm = refine_mesh(ex, st, c.info(), ro, tips_out, &c.snapped, cp.face_limit(), cp.vertex_limit());
     ex.stamp(kCutRefined);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
     ex.stamp(kCutRefinedTopology);
@@ -246,9 +233,9 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const uint32_t NV = out.vertex_count;
     res.touched = touched_vertices(ex, V, wm);
     out.faces = std::move(wm.faces);
-    if (slide)
-        flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, c.moved.data(), V,
-                   knife.start_vertex, knife.end_vertex);
+    const uint32_t edges = slide ? flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V,
+                                              c.moved.data(), V, knife.start_vertex, knife.end_vertex)
+                                 : kNone;
     ex.stamp(kCutGathered);
     // Should a face of (near) zero rest area, which creation would refuse,
     // come of slides or flips (seen once, where an earlier face was already
@@ -260,7 +247,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
         res.degenerate = true;
         return res;
     }
-    out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false);
+    out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false, edges);
     if (slide) smooth_nodes(ex, out, V, c.moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
     out.con = build_constraints(ex, out, sp);
     ex.stamp(kCutEnd);

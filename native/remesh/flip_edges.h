@@ -24,16 +24,22 @@ namespace tc {
 
 constexpr int kFlipRounds = 2;
 
+// Returns the faces' edge count, which no flip changes (a flip is refused
+// where its new edge exists; two in one round cannot make the same edge, as
+// both their quads would hold it in a rest shape that does not overlap
+// itself): the next build_topology of the faces needs no scan of its own.
 template <class Ex>
-void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
-                const uint32_t* moved, uint32_t moved_count, uint32_t start_vertex = kNone,
-                uint32_t end_vertex = kNone) {
+uint32_t flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
+                    const uint32_t* moved, uint32_t moved_count, uint32_t start_vertex = kNone,
+                    uint32_t end_vertex = kNone) {
     Memory& mem = ex.memory();
     Array<uint32_t> pick(mem, F);
     uint32_t* pk = pick.data();
+    uint32_t edge_count = kNone;
     for (int round = 0; round < kFlipRounds; ++round) {
-        Topology t = build_topology(ex, V, faces, F, false);
+        Topology t = build_topology(ex, V, faces, F, false, edge_count);
         const uint32_t E = t.edge_count;
+        edge_count = E;
         Array<float> gain(mem, E);
         float* gn = gain.data();
         const uint32_t* fe = t.face_edges.data();
@@ -99,6 +105,7 @@ void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, 
             faces[3 * g + 2] = c;
         });
     }
+    return edge_count;
 }
 
 }  // namespace tc

@@ -33,9 +33,11 @@ struct CutInfo {
     const float* face_bary;       // #F by 3
 };
 
-// New edge CutPoints, face CutPoints and sub-faces.
+// New edge CutPoints, face CutPoints and sub-faces; the faces the knife cuts
+// (an inner cut, or the knife along one of its edges): none, and there is
+// nothing to refine.
 struct RefineTotals {
-    uint32_t ecp, fcp, sub;
+    uint32_t ecp, fcp, sub, cut;
 };
 
 // Where each edge's CutPoint, each face's CutPoint and each face's sub-faces
@@ -45,6 +47,8 @@ struct RefineOffsets {
     RefineTotals totals;
 };
 
+// The totals come back in one read: the cut's one host sync before it knows
+// the new sizes (the faces cut were a second before).
 template <class Ex>
 RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
     Memory& mem = ex.memory();
@@ -58,6 +62,11 @@ RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
     uint32_t* sub_faces = o.sub_faces.data();
     const uint32_t* status = ci.edge_status;
     const uint32_t* code = ci.face_code;
+    const uint32_t* along = ci.edge_bits;
+    const uint32_t* face_edges = st.topo.face_edges.data();
+    Array<uint32_t> cut_count(mem, 1);
+    cut_count.set_zero();
+    uint32_t* cut = cut_count.data();
     ex.for_each(E + 1, [=] TC_HD(uint32_t e) { edge_cp[e] = (e < E && status[e] == kEdgeCutPoint) ? 1u : 0u; });
     ex.for_each(F + 1, [=] TC_HD(uint32_t f) {
         if (f == F) {
@@ -68,6 +77,8 @@ RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
         split_face(code[f], s);
         face_cp[f] = FaceCode::face_cp(code[f]) ? 1u : 0u;
         sub_faces[f] = s.count;
+        const bool on_edge = along[face_edges[3 * f]] | along[face_edges[3 * f + 1]] | along[face_edges[3 * f + 2]];
+        if (FaceCode::has_inner_cut(code[f]) || on_edge) atomic_add(cut, 1u);
     });
     // the counts' last entries are 0, so each total lands in the scan's last
     // entry; the three come back in one read (one host sync, not three)
@@ -76,7 +87,7 @@ RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
     ex.exclusive_scan_no_total(sub_faces, sub_faces, F + 1);
     Array<RefineTotals> totals(mem, 1);
     RefineTotals* tot = totals.data();
-    ex.for_each(1, [=] TC_HD(uint32_t) { *tot = RefineTotals{edge_cp[E], face_cp[F], sub_faces[F]}; });
+    ex.for_each(1, [=] TC_HD(uint32_t) { *tot = RefineTotals{edge_cp[E], face_cp[F], sub_faces[F], *cut}; });
     o.totals = ex.read(tot);
     return o;
 }
@@ -210,16 +221,15 @@ void refine_new_faces(Ex& ex, const ClothState& st, const CutInfo& ci, const Ref
 // the backend's memory): see refine_crack_tips. max_faces, max_vertices: the
 // budget; a refinement past either throws Status::budget before anything is
 // allocated.
+// o: refine_offsets(st, ci).
 template <class Ex>
-RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, uint32_t* tips_out = nullptr,
-                        const VertexAttributes* attrs = nullptr, uint32_t max_faces = kNone,
-                        uint32_t max_vertices = kNone) {
+RefinedMesh refine_mesh(Ex& ex, const ClothState& st, const CutInfo& ci, const RefineOffsets& o,
+                        uint32_t* tips_out = nullptr, const VertexAttributes* attrs = nullptr,
+                        uint32_t max_faces = kNone, uint32_t max_vertices = kNone) {
     const VertexAttributes& va = attrs ? *attrs : st;
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count;
-    const RefineOffsets o = refine_offsets(ex, st, ci);
     check_refine_budget(V, o.totals, max_faces, max_vertices);
-    ex.stamp(kCutCounts);  // counts and scans done (phase timing, see cut_mesh)
 
     RefinedMesh r;
     const uint32_t R = V + o.totals.ecp + o.totals.fcp;

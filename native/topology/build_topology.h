@@ -7,6 +7,8 @@
 // whatever the thread count or backend.
 #pragma once
 
+#include <string>
+
 #include "core/math.h"
 #include "core/topology.h"
 #include "exec/atomics.h"
@@ -81,6 +83,7 @@ void edges_and_faces(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, con
     const uint32_t* corners = t.corners.data();
     uint32_t* edges = t.edges.data();
     uint32_t* edge_faces = t.edge_faces.data();
+    const uint32_t E = t.edge_count;
     ex.for_each(V, [=] TC_HD(uint32_t v) {
         const uint32_t b = off[v], e = off[v + 1];
         const uint32_t* my = candidates + 2 * b;
@@ -88,6 +91,7 @@ void edges_and_faces(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, con
         uint32_t nbad = 0;
         for (uint32_t j = 0; j < n; ++j) {
             const uint32_t w = my[j], id = edge_offsets[v] + j;
+            if (id >= E) break;  // a known count that was wrong (build_topology): no write past the arrays
             edges[2 * id] = v;
             edges[2 * id + 1] = w;
             uint32_t found = 0, f0 = kNone, f1 = kNone;
@@ -120,6 +124,7 @@ template <class Ex>
 void face_edge_ids(Ex& ex, uint32_t C, const uint32_t* faces, Topology& t, const uint32_t* edge_offsets) {
     const uint32_t* edges = t.edges.data();
     uint32_t* fe = t.face_edges.data();
+    const uint32_t E = t.edge_count;
     ex.for_each(C, [=] TC_HD(uint32_t c) {
         const uint32_t f = c / 3, k = c % 3;
         uint32_t a = faces[f * 3 + (k + 1) % 3], b = faces[f * 3 + (k + 2) % 3];
@@ -128,7 +133,7 @@ void face_edge_ids(Ex& ex, uint32_t C, const uint32_t* faces, Topology& t, const
             a = b;
             b = s;
         }
-        uint32_t lo = edge_offsets[a], hi = edge_offsets[a + 1];
+        uint32_t lo = edge_offsets[a] < E ? edge_offsets[a] : E, hi = edge_offsets[a + 1] < E ? edge_offsets[a + 1] : E;
         while (lo < hi) {
             const uint32_t mid = (lo + hi) / 2;
             if (edges[2 * mid + 1] < b)
@@ -141,9 +146,12 @@ void face_edge_ids(Ex& ex, uint32_t C, const uint32_t* faces, Topology& t, const
 }
 }  // namespace topo_detail
 
+// known_edges: the edge count where the caller knows it (faces that only
+// flipped edges since the last build have as many), which saves the scan's
+// host sync; the CPU backend checks it.
 template <class Ex>
 Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count,
-                        bool count_bad_edges = true) {
+                        bool count_bad_edges = true, uint32_t known_edges = kNone) {
     Memory& mem = ex.memory();
     Topology t;
     t.vertex_count = vertex_count;
@@ -157,7 +165,16 @@ Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, ui
     topo_detail::list_corners(ex, V, faces, C, t, per_vertex);
     topo_detail::own_edges(ex, V, faces, t, candidates.data(), per_vertex.data());
     Array<uint32_t> edge_offsets(mem, V + 1);
-    t.edge_count = ex.exclusive_scan(per_vertex.data(), edge_offsets.data(), V + 1);
+    if (known_edges == kNone) {
+        t.edge_count = ex.exclusive_scan(per_vertex.data(), edge_offsets.data(), V + 1);
+    } else {
+        ex.exclusive_scan_no_total(per_vertex.data(), edge_offsets.data(), V + 1);
+        t.edge_count = known_edges;
+        if constexpr (!Ex::is_device)  // host memory: the check costs no sync
+            if (edge_offsets.data()[V] != known_edges)
+                fail(Status::internal, "build_topology: the faces have " + std::to_string(edge_offsets.data()[V]) +
+                                           " edges, not the " + std::to_string(known_edges) + " the caller gave");
+    }
     t.edges = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
     t.edge_faces = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
     topo_detail::edges_and_faces(ex, V, faces, t, candidates.data(), edge_offsets.data(), per_vertex.data());
