@@ -15,6 +15,7 @@
 
 #include "core/error.h"
 #include "core/memory.h"
+#include "exec/later_reads.h"
 #include "exec/stamps.h"
 #include "exec/team_sync.h"
 #include "exec/thread_pool.h"
@@ -131,20 +132,20 @@ public:
     // out[i] = sum of in[0..i); returns the total. in and out may be the same.
     uint32_t exclusive_scan(const uint32_t* in, uint32_t* out, uint32_t n) {
         if (n == 0) return 0;
-        mem_.count_wait();  // the GPU reads the total back
+        waited();  // the GPU reads the total back
         return scan(in, out, n);
     }
 
     uint32_t reduce_max(const uint32_t* in, uint32_t n) {
         if (n == 0) return 0;
-        mem_.count_wait();
+        waited();
         uint32_t m = 0;
         for (uint32_t i = 0; i < n; ++i) m = std::max(m, in[i]);
         return m;
     }
     uint32_t reduce_sum(const uint32_t* in, uint32_t n) {
         if (n == 0) return 0;
-        mem_.count_wait();
+        waited();
         uint64_t s = 0;
         for (uint32_t i = 0; i < n; ++i) s += in[i];
         return static_cast<uint32_t>(s);
@@ -152,10 +153,24 @@ public:
 
     template <class T>
     T read(const T* p) const {
-        mem_.count_wait();
+        waited();
         return *p;
     }
-    void sync() { mem_.count_wait(); }
+    void sync() { waited(); }
+
+    // A value wanted later (exec/later_reads.h): the ticket for take().
+    uint32_t read_later(const uint32_t* p) {
+        if (later_.full()) waited();
+        const uint32_t t = later_.add(p);
+        later_.set(t, *p);  // host memory: read now, counted as the GPU waits
+        return t;
+    }
+    // A ticket not to be taken (the work that wanted it failed).
+    void drop(uint32_t ticket) { later_.release(ticket); }
+    uint32_t take(uint32_t ticket) {
+        if (!later_.is_fetched(ticket)) waited();
+        return later_.release(ticket);
+    }
 
     // The CPU has no graphs: a recorded sequence simply runs.
     struct GraphCache {};
@@ -170,6 +185,11 @@ public:
     double seconds(int a, int b) { return std::chrono::duration<double>(stamps_[b] - stamps_[a]).count(); }
 
 private:
+    // A wait of the host, as CudaExec counts it: the later reads come with it.
+    void waited() const {
+        mem_.count_wait();
+        later_.fetched(nullptr);
+    }
     // exclusive_scan without counting a wait: the body of both scans
     uint32_t scan(const uint32_t* in, uint32_t* out, uint32_t n) {
         if (n == 0) return 0;
@@ -204,6 +224,7 @@ private:
 
     int threads_;
     uint64_t launches_ = 0;
+    mutable LaterReads later_;
     ThreadPool pool_;
     HostMemory mem_;
     std::chrono::steady_clock::time_point stamps_[kStampSlots];

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "exec/later_reads.h"
 #include "exec/team_sync.h"
 #include "core/memory.h"
 #include "exec/stamps.h"
@@ -162,7 +163,7 @@ public:
     static constexpr bool kHasFrameKernel = true;
 
     CudaExec(int device, cudaStream_t stream) : device_(device), stream_(stream), mem_(stream) {
-        TC_CUDA(cudaMallocHost(&pinned_, 64));
+        TC_CUDA(cudaMallocHost(&pinned_, 64 + LaterReads::kSlots * sizeof(uint32_t)));
     }
     ~CudaExec() {
         mem_.deallocate(scratch_);
@@ -244,15 +245,24 @@ public:
     T read(const T* p) {
         static_assert(sizeof(T) <= 64, "read() is for single values");
         TC_CUDA(cudaMemcpyAsync(pinned_, p, sizeof(T), cudaMemcpyDeviceToHost, stream_));
-        mem_.count_wait();
-        TC_CUDA(cudaStreamSynchronize(stream_));
+        wait();
         T v;
         memcpy(&v, pinned_, sizeof(T));
         return v;
     }
-    void sync() {
-        mem_.count_wait();
-        TC_CUDA(cudaStreamSynchronize(stream_));
+    void sync() { wait(); }
+
+    // A value wanted later (exec/later_reads.h): copied beside the next
+    // wait's own read; the ticket is for take().
+    uint32_t read_later(const uint32_t* p) {
+        if (later_.full()) wait();
+        return later_.add(p);
+    }
+    // A ticket not to be taken (the work that wanted it failed).
+    void drop(uint32_t ticket) { later_.release(ticket); }
+    uint32_t take(uint32_t ticket) {
+        if (!later_.is_fetched(ticket)) wait();
+        return later_.release(ticket);
     }
 
     // A recorded sequence of launches, replayed as one CUDA graph while its key
@@ -305,6 +315,16 @@ public:
     }
 
 private:
+    // The host's wait for the stream, with the later reads copied before it.
+    void wait() {
+        uint32_t* staged = static_cast<uint32_t*>(pinned_) + 16;  // after read()'s 64 bytes
+        later_.each_outstanding([&](uint32_t i, const uint32_t* src) {
+            TC_CUDA(cudaMemcpyAsync(staged + i, src, sizeof(uint32_t), cudaMemcpyDeviceToHost, stream_));
+        });
+        mem_.count_wait();
+        TC_CUDA(cudaStreamSynchronize(stream_));
+        later_.fetched(staged);
+    }
     void* scratch(size_t bytes) {
         if (bytes > scratch_bytes_) {
             mem_.deallocate(scratch_);
@@ -328,7 +348,8 @@ private:
     void* scratch_ = nullptr;
     size_t scratch_bytes_ = 0;
     uint32_t* scalars_ = nullptr;
-    void* pinned_ = nullptr;
+    void* pinned_ = nullptr;  // read()'s 64 bytes, then the later reads' slots
+    LaterReads later_;
     cudaEvent_t events_[kStampCount] = {};  // one per Stamp (exec/stamps.h)
 };
 

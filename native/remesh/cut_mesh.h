@@ -68,16 +68,15 @@ inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inn
     return v;
 }
 
-// True if a face's 2A / (|e1|^2 + |e2|^2) is below 1e-7 (creation's test).
+// *flag = 1 if a face's 2A / (|e1|^2 + |e2|^2) is below 1e-7 (creation's
+// test), else 0.
 template <class Ex>
-bool has_degenerate_face(Ex& ex, uint32_t F, const uint32_t* faces, const vec3* X) {
-    Array<uint32_t> bad(ex.memory(), F);
-    uint32_t* b = bad.data();
+void flag_degenerate_faces(Ex& ex, uint32_t F, const uint32_t* faces, const vec3* X, uint32_t* flag) {
+    ex.memory().zero(flag, sizeof(uint32_t));
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const vec3 a = X[faces[3 * f]], e1 = X[faces[3 * f + 1]] - a, e2 = X[faces[3 * f + 2]] - a;
-        b[f] = length(cross(e1, e2)) > 1e-7f * (dot(e1, e1) + dot(e2, e2)) ? 0u : 1u;
+        if (!(length(cross(e1, e2)) > 1e-7f * (dot(e1, e1) + dot(e2, e2)))) atomic_or(flag, 1u);
     });
-    return F && ex.reduce_max(b, F) != 0;
 }
 
 // The knife in the backend's memory, in one upload: ribbon a, ribbon b,
@@ -223,7 +222,8 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
 
     RefinedMesh rm = refine_mesh(ex, st, c.info(), ro, tips_out, &c.snapped, cp.face_limit(), cp.vertex_limit());
     ex.stamp(kCutRefined);
-    Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false);
+    Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false,
+                                 st.topo.edge_count + ro.totals.ecp + ro.totals.inner);
     ex.stamp(kCutRefinedTopology);
     WedgeMap wm = node_wedges(ex, V, rm, rt, tips_out);
     ex.stamp(kCutWedges);
@@ -241,15 +241,25 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     // come of slides or flips (seen once, where an earlier face was already
     // that thin), the cut is made again the paper's way: no slides, no flips.
     // If that still would, the cut is refused.
-    if (has_degenerate_face(ex, out.face_count, out.faces.data(), out.rest.data())) {
+    // the check's answer comes back with the constraints' count (one wait for
+    // both); a mesh that fails it is built on and then dropped
+    Array<uint32_t> degenerate(ex.memory(), 1);
+    flag_degenerate_faces(ex, out.face_count, out.faces.data(), out.rest.data(), degenerate.data());
+    const uint32_t degenerate_ticket = ex.read_later(degenerate.data());
+    try {
+        out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false, edges);
+        if (slide) smooth_nodes(ex, out, V, c.moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
+        out.con = build_constraints(ex, out, sp);
+    } catch (...) {
+        ex.drop(degenerate_ticket);
+        throw;
+    }
+    if (ex.take(degenerate_ticket)) {
         if (slide) return cut_mesh(ex, st, knife, rest_space, cp, sp, tm, tips_out, false);
         res.faces_cut = faces_cut;
         res.degenerate = true;
         return res;
     }
-    out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false, edges);
-    if (slide) smooth_nodes(ex, out, V, c.moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
-    out.con = build_constraints(ex, out, sp);
     ex.stamp(kCutEnd);
     tm = cut_timings(ex, true);
     res.faces_cut = faces_cut;

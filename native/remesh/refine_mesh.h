@@ -36,8 +36,10 @@ struct CutInfo {
 // New edge CutPoints, face CutPoints and sub-faces; the faces the knife cuts
 // (an inner cut, or the knife along one of its edges): none, and there is
 // nothing to refine.
+// inner: the edges the splits add inside faces, so that the refined mesh
+// has E + ecp + inner edges (its connectivity needs no count of its own).
 struct RefineTotals {
-    uint32_t ecp, fcp, sub, cut;
+    uint32_t ecp, fcp, sub, cut, inner;
 };
 
 // Where each edge's CutPoint, each face's CutPoint and each face's sub-faces
@@ -64,9 +66,9 @@ RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
     const uint32_t* code = ci.face_code;
     const uint32_t* along = ci.edge_bits;
     const uint32_t* face_edges = st.topo.face_edges.data();
-    Array<uint32_t> cut_count(mem, 1);
-    cut_count.set_zero();
-    uint32_t* cut = cut_count.data();
+    Array<uint32_t> sums(mem, 2);  // faces cut, edges inside faces
+    sums.set_zero();
+    uint32_t* cut = sums.data();
     ex.for_each(E + 1, [=] TC_HD(uint32_t e) { edge_cp[e] = (e < E && status[e] == kEdgeCutPoint) ? 1u : 0u; });
     ex.for_each(F + 1, [=] TC_HD(uint32_t f) {
         if (f == F) {
@@ -79,6 +81,13 @@ RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
         sub_faces[f] = s.count;
         const bool on_edge = along[face_edges[3 * f]] | along[face_edges[3 * f + 1]] | along[face_edges[3 * f + 2]];
         if (FaceCode::has_inner_cut(code[f]) || on_edge) atomic_add(cut, 1u);
+        // s sub-faces tile the face, whose border has 3 + k vertices (k of
+        // its edges have a CutPoint): 3s = 2 inner + (3 + k) edge sides
+        if (s.count > 1) {
+            uint32_t k = 0;
+            for (uint32_t j = 0; j < 3; ++j) k += status[face_edges[3 * f + j]] == kEdgeCutPoint ? 1u : 0u;
+            atomic_add(cut + 1, (3u * s.count - 3u - k) / 2u);
+        }
     });
     // the counts' last entries are 0, so each total lands in the scan's last
     // entry; the three come back in one read (one host sync, not three)
@@ -87,7 +96,7 @@ RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
     ex.exclusive_scan_no_total(sub_faces, sub_faces, F + 1);
     Array<RefineTotals> totals(mem, 1);
     RefineTotals* tot = totals.data();
-    ex.for_each(1, [=] TC_HD(uint32_t) { *tot = RefineTotals{edge_cp[E], face_cp[F], sub_faces[F], *cut}; });
+    ex.for_each(1, [=] TC_HD(uint32_t) { *tot = RefineTotals{edge_cp[E], face_cp[F], sub_faces[F], cut[0], cut[1]}; });
     o.totals = ex.read(tot);
     return o;
 }
