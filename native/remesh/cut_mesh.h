@@ -233,9 +233,10 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const uint32_t NV = out.vertex_count;
     res.touched = touched_vertices(ex, V, wm);
     out.faces = std::move(wm.faces);
-    const uint32_t edges = slide ? flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V,
-                                              c.moved.data(), V, knife.start_vertex, knife.end_vertex)
-                                 : kNone;
+    const uint32_t edges = wm.edge_count;
+    if (slide)
+        flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, c.moved.data(), V,
+                   knife.start_vertex, knife.end_vertex, edges);
     ex.stamp(kCutGathered);
     // Should a face of (near) zero rest area, which creation would refuse,
     // come of slides or flips (seen once, where an earlier face was already

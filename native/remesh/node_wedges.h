@@ -10,12 +10,14 @@
 #pragma once
 
 #include "core/topology.h"
+#include "exec/atomics.h"
 #include "remesh/refine_mesh.h"
 
 namespace tc {
 
 struct WedgeMap {
     uint32_t vertex_count = 0;   // of the final mesh
+    uint32_t edge_count = 0;     // ... and its edges (for its connectivity: no count of its own)
     Array<uint32_t> faces;       // #F' by 3 final vertex ids
     Array<uint32_t> source;      // #V' refined vertex each final vertex copies
     Array<uint32_t> is_original; // #V' 1 for the first wedge of an old vertex
@@ -90,6 +92,29 @@ void label_wedges(Ex& ex, uint32_t V, const RefinedMesh& rm, const Topology& rt,
     });
 }
 
+// Adds to *split the refined edges of two faces that the wedges part: those
+// whose faces' corners lie in different wedges at either end. Each becomes
+// two edges of the final mesh; every other edge stays one.
+template <class Ex>
+void count_split_edges(Ex& ex, const RefinedMesh& rm, const Topology& rt, const uint32_t* label, uint32_t* split) {
+    const uint32_t* faces = rm.faces.data();
+    const uint32_t* edges = rt.edges.data();
+    const uint32_t* edge_faces = rt.edge_faces.data();
+    ex.for_each(rt.edge_count, [=] TC_HD(uint32_t e) {
+        const uint32_t f = edge_faces[2 * e], g = edge_faces[2 * e + 1];
+        if (g == kNone) return;
+        bool parted = false;
+        for (uint32_t end = 0; end < 2; ++end) {
+            const uint32_t u = edges[2 * e + end];
+            uint32_t cf = 3 * f, cg = 3 * g;
+            while (faces[cf] != u && cf < 3 * f + 2) ++cf;
+            while (faces[cg] != u && cg < 3 * g + 2) ++cg;
+            parted = parted || label[cf] != label[cg];
+        }
+        if (parted) atomic_add(split, 1u);
+    });
+}
+
 // Per refined vertex: the final id of each of its corners' wedge, and for
 // each wedge the refined vertex it copies and whether it is the old vertex.
 // first_new: the scanned counts of label_wedges.
@@ -136,8 +161,19 @@ WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, c
     Array<uint32_t> edge_cut(mem, rt.edge_count), label(mem, C), first_new(mem, R + 1);
     wedge_detail::cut_edges(ex, rm, rt, edge_cut.data());
     wedge_detail::label_wedges(ex, V, rm, rt, edge_cut.data(), label.data(), first_new.data());
+    Array<uint32_t> split(mem, 1);
+    split.set_zero();
+    wedge_detail::count_split_edges(ex, rm, rt, label.data(), split.data());
+    const uint32_t split_ticket = ex.read_later(split.data());  // comes back with the scan's total
     uint32_t* first = first_new.data();
-    const uint32_t added = ex.exclusive_scan(first, first, R + 1);
+    uint32_t added;
+    try {
+        added = ex.exclusive_scan(first, first, R + 1);
+    } catch (...) {
+        ex.drop(split_ticket);
+        throw;
+    }
+    const uint32_t split_edges = ex.take(split_ticket);
     if (tips)
         ex.for_each(2, [=] TC_HD(uint32_t i) {
             const uint32_t r = tips[i];
@@ -145,6 +181,7 @@ WedgeMap node_wedges(Ex& ex, uint32_t old_vertex_count, const RefinedMesh& rm, c
         });
     WedgeMap m;
     m.vertex_count = V + added;
+    m.edge_count = rt.edge_count + split_edges;
     m.faces = Array<uint32_t>(mem, C);
     m.source = Array<uint32_t>(mem, m.vertex_count);
     m.is_original = Array<uint32_t>(mem, m.vertex_count);

@@ -1,7 +1,7 @@
 // test_host_waits.cpp - the host's waits (host syncs on CUDA) a step and a
 // cut make, counted by the backend's memory (Memory::host_waits): a step
 // waits once (its divergence check), a cut no more than its stages' counts
-// need (4 today: docs/performance.md names them), and the CUDA backend
+// need (3 today: docs/performance.md names them), and the CUDA backend
 // counts what the CPU backend counts for the same work.
 #include "remesh_support.h"
 #include "scene_obj.h"
@@ -55,7 +55,7 @@ TEST(HostWaits, AStepWaitsOnceAndACutNoMoreThanItsCounts) {
     ASSERT_GT(w.faces_cut, 0u);
     EXPECT_EQ(w.step, 1u);
     EXPECT_GE(w.cut, 1u);  // at the least the refinement's totals (with the count of faces cut)
-    EXPECT_LE(w.cut, 4u);  // a stage that adds a sync fails here (the target is 2: docs/performance.md)
+    EXPECT_LE(w.cut, 3u);  // a stage that adds a sync fails here (the target is 2: docs/performance.md)
     std::printf("host waits: %llu a step, %llu a cut\n", (unsigned long long)w.step, (unsigned long long)w.cut);
 }
 
