@@ -160,7 +160,6 @@ public:
 
     // A value wanted later (exec/later_reads.h): the ticket for take().
     uint32_t read_later(const uint32_t* p) {
-        if (later_.full()) waited();
         const uint32_t t = later_.add(p);
         later_.set(t, *p);  // host memory: read now, counted as the GPU waits
         return t;

@@ -255,7 +255,6 @@ public:
     // A value wanted later (exec/later_reads.h): copied beside the next
     // wait's own read; the ticket is for take().
     uint32_t read_later(const uint32_t* p) {
-        if (later_.full()) wait();
         return later_.add(p);
     }
     // A ticket not to be taken (the work that wanted it failed).

@@ -21,12 +21,8 @@ class LaterReads {
 public:
     static constexpr uint32_t kSlots = 8;
 
-    bool full() const {
-        for (uint32_t i = 0; i < kSlots; ++i)
-            if (!used_[i]) return false;
-        return true;
-    }
-    // A slot for *p (its ticket).
+    // A slot for *p (its ticket). More than kSlots outstanding is a
+    // programming error (a cut holds two): Status::internal.
     uint32_t add(const uint32_t* p) {
         for (uint32_t i = 0; i < kSlots; ++i)
             if (!used_[i]) {
