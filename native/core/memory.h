@@ -28,10 +28,11 @@ public:
     size_t peak_bytes() const { return peak_; }
     void reset_peak() { peak_ = in_use_; }
     // Times the host has waited for this space's work so far (a copy out, a
-    // value read back, a finish; a copy in only from page-locked memory).
-    // Both backends count the same calls, so the CPU's count is the GPU's
-    // host syncs for the same work. The bench reports it per cut and per
-    // step.
+    // value read back, a finish). Both backends count the same calls, so the
+    // CPU's count is the GPU's host syncs for the same work, but for one
+    // case: a copy in from page-locked or managed host memory waits on CUDA
+    // only (from pageable memory, what the library itself uploads from,
+    // neither waits). The bench reports it per cut and per step.
     uint64_t host_waits() const { return waits_; }
     void count_wait() const { ++waits_; }
     // Throws tc::Error(Status::out_of_memory) when the space is exhausted

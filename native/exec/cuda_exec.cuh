@@ -79,10 +79,12 @@ public:
         }
     }
     // From pageable memory (what hosts and the library's own vectors hand
-    // in) CUDA stages the bytes before cudaMemcpyAsync returns, so the
-    // source may be reused at once and the host need not wait for the
-    // stream; from page-locked (or managed) memory the copy reads the source
-    // later, so there the host waits for it.
+    // in) CUDA copies the bytes to its staging memory before cudaMemcpyAsync
+    // returns (the API's synchronisation rules say the call may even wait
+    // for the stream to do so, never that it returns before the source is
+    // read), so the source may be reused at once and the host need not wait
+    // for the stream; from page-locked (or managed) memory the copy reads
+    // the source later, so there the host waits for it.
     void to_space(void* dst, const void* src, size_t bytes) override {
         TC_CUDA(cudaMemcpyAsync(dst, src, bytes, cudaMemcpyHostToDevice, stream_));
         if (source_is_pageable(src)) return;

@@ -69,10 +69,9 @@ inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inn
 }
 
 // *flag = 1 if a face's 2A / (|e1|^2 + |e2|^2) is below 1e-7 (creation's
-// test), else 0.
+// test); else it is left as it was.
 template <class Ex>
 void flag_degenerate_faces(Ex& ex, uint32_t F, const uint32_t* faces, const vec3* X, uint32_t* flag) {
-    ex.memory().zero(flag, sizeof(uint32_t));
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const vec3 a = X[faces[3 * f]], e1 = X[faces[3 * f + 1]] - a, e2 = X[faces[3 * f + 2]] - a;
         if (!(length(cross(e1, e2)) > 1e-7f * (dot(e1, e1) + dot(e2, e2)))) atomic_or(flag, 1u);
@@ -220,10 +219,16 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
         return res;  // the knife missed: nothing changes
     }
 
+    // What is checked on the device and read with the last wait: [0] a face
+    // of (near) zero rest area, [1] an edge count given to a connectivity
+    // build that was wrong (build_topology's known_edges).
+    Array<uint32_t> checks(ex.memory(), 2);
+    checks.set_zero();
+    uint32_t* count_wrong = checks.data() + 1;
     RefinedMesh rm = refine_mesh(ex, st, c.info(), ro, tips_out, &c.snapped, cp.face_limit(), cp.vertex_limit());
     ex.stamp(kCutRefined);
     Topology rt = build_topology(ex, rm.vertex_count, rm.faces.data(), rm.face_count, false,
-                                 st.topo.edge_count + ro.totals.ecp + ro.totals.inner);
+                                 st.topo.edge_count + ro.totals.ecp + ro.totals.inner, count_wrong);
     ex.stamp(kCutRefinedTopology);
     WedgeMap wm = node_wedges(ex, V, rm, rt, tips_out);
     ex.stamp(kCutWedges);
@@ -236,27 +241,34 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     const uint32_t edges = wm.edge_count;
     if (slide)
         flip_edges(ex, NV, out.face_count, out.faces.data(), out.rest.data(), V, c.moved.data(), V,
-                   knife.start_vertex, knife.end_vertex, edges);
+                   knife.start_vertex, knife.end_vertex, edges, count_wrong);
     ex.stamp(kCutGathered);
     // Should a face of (near) zero rest area, which creation would refuse,
     // come of slides or flips (seen once, where an earlier face was already
     // that thin), the cut is made again the paper's way: no slides, no flips.
     // If that still would, the cut is refused.
-    // the check's answer comes back with the constraints' count (one wait for
-    // both); a mesh that fails it is built on and then dropped
-    Array<uint32_t> degenerate(ex.memory(), 1);
-    flag_degenerate_faces(ex, out.face_count, out.faces.data(), out.rest.data(), degenerate.data());
-    const uint32_t degenerate_ticket = ex.read_later(degenerate.data());
+    // The checks' answers come back with the constraints' count (one wait
+    // for all); a mesh that fails one is built on and then dropped. A wrong
+    // edge count can only come of flips (two making one edge, where the rest
+    // shape folds over itself): made again without them, like a thin face.
+    flag_degenerate_faces(ex, out.face_count, out.faces.data(), out.rest.data(), checks.data());
+    uint32_t tickets[2] = {kNone, kNone};
     try {
-        out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false, edges);
+        out.topo = build_topology(ex, NV, out.faces.data(), out.face_count, false, edges, count_wrong);
         if (slide) smooth_nodes(ex, out, V, c.moved.data(), V, knife.start_vertex, knife.end_vertex, tips_out);
+        tickets[0] = ex.read_later(checks.data());
+        tickets[1] = ex.read_later(count_wrong);
         out.con = build_constraints(ex, out, sp);
     } catch (...) {
-        ex.drop(degenerate_ticket);
+        for (uint32_t t : tickets)
+            if (t != kNone) ex.drop(t);
         throw;
     }
-    if (ex.take(degenerate_ticket)) {
+    const bool thin = ex.take(tickets[0]) != 0, miscounted = ex.take(tickets[1]) != 0;
+    if (thin || miscounted) {
         if (slide) return cut_mesh(ex, st, knife, rest_space, cp, sp, tm, tips_out, false);
+        if (miscounted)
+            fail(Status::internal, "a cut's connectivity had another edge count than its stages computed; nothing was cut");
         res.faces_cut = faces_cut;
         res.degenerate = true;
         return res;

@@ -24,7 +24,8 @@ namespace tc {
 
 constexpr int kFlipRounds = 2;
 
-// edge_count: the faces' edge count if the caller knows it (kNone: counted).
+// edge_count: the faces' edge count if the caller knows it (kNone: counted);
+// count_mismatch: see build_topology.
 // Returns the faces' edge count, which no flip changes (a flip is refused
 // where its new edge exists; two in one round cannot make the same edge, as
 // both their quads would hold it in a rest shape that does not overlap
@@ -32,12 +33,13 @@ constexpr int kFlipRounds = 2;
 template <class Ex>
 uint32_t flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
                     const uint32_t* moved, uint32_t moved_count, uint32_t start_vertex = kNone,
-                    uint32_t end_vertex = kNone, uint32_t edge_count = kNone) {
+                    uint32_t end_vertex = kNone, uint32_t edge_count = kNone,
+                    uint32_t* count_mismatch = nullptr) {
     Memory& mem = ex.memory();
     Array<uint32_t> pick(mem, F);
     uint32_t* pk = pick.data();
     for (int round = 0; round < kFlipRounds; ++round) {
-        Topology t = build_topology(ex, V, faces, F, false, edge_count);
+        Topology t = build_topology(ex, V, faces, F, false, edge_count, count_mismatch);
         const uint32_t E = t.edge_count;
         edge_count = E;
         Array<float> gain(mem, E);

@@ -141,17 +141,21 @@ void face_edge_ids(Ex& ex, uint32_t C, const uint32_t* faces, Topology& t, const
             else
                 hi = mid;
         }
-        fe[c] = lo;
+        fe[c] = lo < E ? lo : (E ? E - 1 : 0);  // in range even under a wrong known count
     });
 }
 }  // namespace topo_detail
 
 // known_edges: the edge count where the caller knows it (faces that only
 // flipped edges since the last build have as many), which saves the scan's
-// host sync; the CPU backend checks it.
+// host sync. A wrong one is caught: with count_mismatch (a word in the
+// backend's memory) it is set to 1 there, for the caller to read with its
+// next wait; without, the CPU backend throws Status::internal. Either way
+// every index the topology holds stays in range.
 template <class Ex>
 Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, uint32_t face_count,
-                        bool count_bad_edges = true, uint32_t known_edges = kNone) {
+                        bool count_bad_edges = true, uint32_t known_edges = kNone,
+                        uint32_t* count_mismatch = nullptr) {
     Memory& mem = ex.memory();
     Topology t;
     t.vertex_count = vertex_count;
@@ -170,13 +174,23 @@ Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, ui
     } else {
         ex.exclusive_scan_no_total(per_vertex.data(), edge_offsets.data(), V + 1);
         t.edge_count = known_edges;
-        if constexpr (!Ex::is_device)  // host memory: the check costs no sync
+        if (count_mismatch) {
+            const uint32_t* eo = edge_offsets.data();
+            ex.for_each(1, [=] TC_HD(uint32_t) {
+                if (eo[V] != known_edges) *count_mismatch = 1u;
+            });
+        } else if constexpr (!Ex::is_device) {  // host memory: the check costs no sync
             if (edge_offsets.data()[V] != known_edges)
                 fail(Status::internal, "build_topology: the faces have " + std::to_string(edge_offsets.data()[V]) +
                                            " edges, not the " + std::to_string(known_edges) + " the caller gave");
+        }
     }
     t.edges = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
     t.edge_faces = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
+    if (known_edges != kNone) {  // edges a wrong (larger) count leaves unwritten name vertex and face 0
+        t.edges.set_zero();
+        t.edge_faces.set_zero();
+    }
     topo_detail::edges_and_faces(ex, V, faces, t, candidates.data(), edge_offsets.data(), per_vertex.data());
     topo_detail::face_edge_ids(ex, C, faces, t, edge_offsets.data());
     // a host sync: remeshes, valid by construction, skip it
