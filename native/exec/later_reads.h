@@ -33,11 +33,6 @@ public:
             }
         fail(Status::internal, "LaterReads: more than 8 values outstanding");
     }
-    bool outstanding() const {
-        for (uint32_t i = 0; i < kSlots; ++i)
-            if (used_[i] && !fetched_[i]) return true;
-        return false;
-    }
     // copy(i, src) for each slot not fetched yet (a copy into staging slot i).
     template <class Copy>
     void each_outstanding(const Copy& copy) const {

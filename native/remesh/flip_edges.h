@@ -24,17 +24,16 @@ namespace tc {
 
 constexpr int kFlipRounds = 2;
 
-// edge_count: the faces' edge count if the caller knows it (kNone: counted);
-// count_mismatch: see build_topology.
-// Returns the faces' edge count, which no flip changes (a flip is refused
-// where its new edge exists; two in one round cannot make the same edge, as
-// both their quads would hold it in a rest shape that does not overlap
-// itself): the next build_topology of the faces needs no scan of its own.
+// edge_count: the faces' edge count if the caller knows it (kNone: counted
+// by the first round); count_mismatch: see build_topology. No flip changes
+// the count (a flip is refused where its new edge exists; two in one round
+// cannot make the same edge, as both their quads would hold it in a rest
+// shape that does not overlap itself), so the later rounds and the caller's
+// next build of the faces take it as known.
 template <class Ex>
-uint32_t flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
-                    const uint32_t* moved, uint32_t moved_count, uint32_t start_vertex = kNone,
-                    uint32_t end_vertex = kNone, uint32_t edge_count = kNone,
-                    uint32_t* count_mismatch = nullptr) {
+void flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3* X, uint32_t first_new,
+                const uint32_t* moved, uint32_t moved_count, uint32_t start_vertex = kNone,
+                uint32_t end_vertex = kNone, uint32_t edge_count = kNone, uint32_t* count_mismatch = nullptr) {
     Memory& mem = ex.memory();
     Array<uint32_t> pick(mem, F);
     uint32_t* pk = pick.data();
@@ -107,7 +106,6 @@ uint32_t flip_edges(Ex& ex, uint32_t V, uint32_t F, uint32_t* faces, const vec3*
             faces[3 * g + 2] = c;
         });
     }
-    return edge_count;
 }
 
 }  // namespace tc

@@ -49,8 +49,6 @@ struct RefineOffsets {
     RefineTotals totals;
 };
 
-// The totals come back in one read: the cut's one host sync before it knows
-// the new sizes (the faces cut were a second before).
 template <class Ex>
 RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
     Memory& mem = ex.memory();
@@ -90,7 +88,8 @@ RefineOffsets refine_offsets(Ex& ex, const ClothState& st, const CutInfo& ci) {
         }
     });
     // the counts' last entries are 0, so each total lands in the scan's last
-    // entry; the three come back in one read (one host sync, not three)
+    // entry; the three, with the faces cut and the inner edges, come back in
+    // one read (one host sync, not five)
     ex.exclusive_scan_no_total(edge_cp, edge_cp, E + 1);
     ex.exclusive_scan_no_total(face_cp, face_cp, F + 1);
     ex.exclusive_scan_no_total(sub_faces, sub_faces, F + 1);

@@ -127,8 +127,8 @@ inline SubstepView substep_view(ClothState& st, StepScratch& w, const SolverPara
     q.V = st.vertex_count;
     q.F = st.face_count;
     // the edges the element phase visits: none where no hinge is curved (a
-    // flat rest shape: every hinge is in the vertices' stencils), which on
-    // the CPU was a third of a step spent skipping them (9k faces)
+    // flat rest shape: every hinge is in the vertices' stencils), so that
+    // the phase does not walk thousands of edges only to skip each
     q.E = st.con.hinge_terms ? st.topo.edge_count : 0u;
     q.p = p;
     q.col = col;
@@ -201,8 +201,9 @@ TC_HD TC_INLINE void vertex_update(const SubstepView& q, const vec3* xc, const v
         return;
     }
     const float mi = q.mass[i] * q.inv_dt2;
-    // four sums, not one: a single chain of some twenty dependent adds is
-    // what a vertex's time went on (9k faces, 2 threads)
+    // four sums, not one chain of some twenty dependent adds (a few per cent
+    // of a CPU step on 9k faces); the order is fixed, so every backend
+    // adds the same way
     vec3 rc = (q.s[i] - xc[i]) * mi, rh{0.0f, 0.0f, 0.0f}, rb0{0.0f, 0.0f, 0.0f}, rb1{0.0f, 0.0f, 0.0f};
     for (uint32_t n = q.coff[i]; n < q.coff[i + 1]; ++n) rc += q.cforce[n];
     for (uint32_t n = q.hoff[i]; n < q.hoff[i + 1]; ++n) rh += q.hforce[n];
