@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 7
+#define TC_VERSION_MINOR 8
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -281,6 +281,20 @@ TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc);
  * as a cut makes), and with heat on it may melt it (vertices and faces
  * removed, see tc_cloth_set_heat_sources): read the counts again after it. */
 TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
+
+/* Steps every cloth of the context by dt, each exactly as tc_cloth_step
+ * would (the same positions to the bit), for hosts with many cloths: the
+ * solves of the small ones (up to about 14k faces) run together, on CUDA as
+ * one launch with one host wait for all of them, on the CPU one cloth a
+ * thread. A cloth that fails is left as tc_cloth_step leaves it and the
+ * others still step; the call then returns the status of the first to fail
+ * (in creation order), tc_last_error says how many failed, and
+ * tc_cloth_last_step_status tells each cloth's. A context without cloths
+ * does nothing. Since 1.8. */
+TC_API tc_status tc_context_step(tc_context* ctx, float dt);
+/* How the cloth's last step ended (tc_cloth_step or tc_context_step):
+ * TC_OK, also before any step. Since 1.8. */
+TC_API tc_status tc_cloth_last_step_status(const tc_cloth* cloth, tc_status* out_status);
 
 /* Pins hold a vertex at a world position (a hard constraint); pinning a
  * pinned vertex moves its target. Copies of a pinned vertex made by a cut

@@ -1,5 +1,6 @@
 // api_cloth.cpp - cloth creation, stepping, pins and forces, read-back.
 #include <cmath>
+#include <algorithm>
 #include <cstring>
 #include <vector>
 
@@ -21,10 +22,17 @@ tc_status make_cloth(tc_context* ctx, ContextObj* cobj, const tc_cloth_desc* des
     auto c = std::make_unique<ClothObj>();
     c->ctx = ctx;
     c->impl = cobj->backend->create_cloth(mesh, sp, cp);
-    cobj->cloths.reserve(cobj->cloths.size() + 1);  // so that the insert below cannot throw
+    cobj->cloths.reserve(cobj->cloths.size() + 1);  // so that the push below cannot throw
     tc_cloth* h = add_cloth(std::move(c));
-    cobj->cloths.insert(h);
+    cobj->cloths.push_back(h);
     *out = h;
+    return TC_OK;
+}
+
+tc_status check_dt(float dt, const char* fn) {
+    if (!std::isfinite(dt)) return error(TC_ERROR_NON_FINITE, std::string(fn) + ": dt is not finite");
+    if (!(dt >= 1e-6f && dt <= 1))
+        return error(TC_ERROR_INVALID_ARGUMENT, std::string(fn) + ": dt must lie in [1e-6, 1] seconds");
     return TC_OK;
 }
 
@@ -91,7 +99,7 @@ TC_API tc_status tc_cloth_create_mesh(tc_context* ctx, const tc_cloth_desc* desc
 TC_API void tc_cloth_destroy(tc_cloth* cloth) {
     std::unique_ptr<ClothObj> obj = remove_cloth(cloth);
     if (!obj) return;
-    if (ContextObj* c = find_context(obj->ctx)) c->cloths.erase(cloth);
+    if (ContextObj* c = find_context(obj->ctx)) c->cloths.erase(std::find(c->cloths.begin(), c->cloths.end(), cloth));
 }
 
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc) {
@@ -110,10 +118,52 @@ TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc) {
 TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt) {
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CLOTH(cloth, co);
-        if (!std::isfinite(dt)) return error(TC_ERROR_NON_FINITE, "tc_cloth_step: dt is not finite");
-        if (!(dt >= 1e-6f && dt <= 1))
-            return error(TC_ERROR_INVALID_ARGUMENT, "tc_cloth_step: dt must lie in [1e-6, 1] seconds");
-        co->impl->step(dt);
+        if (tc_status s = check_dt(dt, current_function())) return s;
+        co->last_step = TC_ERROR_INTERNAL;  // until it ends, so that a throw leaves no stale TC_OK
+        tc_status s = guarded(current_function(), [&]() -> tc_status {
+            co->impl->step(dt);
+            return TC_OK;
+        });
+        co->last_step = s;
+        return s;
+    });
+}
+
+TC_API tc_status tc_context_step(tc_context* ctx, float dt) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CONTEXT(ctx, obj);
+        if (tc_status s = check_dt(dt, current_function())) return s;
+        if (obj->cloths.empty()) return TC_OK;
+        std::vector<ClothObj*> cloths;
+        std::vector<tc::Cloth*> impls;
+        cloths.reserve(obj->cloths.size());
+        impls.reserve(obj->cloths.size());
+        for (tc_cloth* h : obj->cloths)
+            if (ClothObj* co = find_cloth(h)) {
+                cloths.push_back(co);
+                impls.push_back(co->impl.get());
+            }
+        std::vector<tc::StepOutcome> out(impls.size());
+        impls.front()->activate();
+        obj->backend->step_cloths(impls.data(), uint32_t(impls.size()), dt, out.data());
+        size_t failed = 0, first = 0;
+        for (size_t i = 0; i < out.size(); ++i) {
+            cloths[i]->last_step = to_c(out[i].status);
+            if (out[i].status != tc::Status::ok && failed++ == 0) first = i;
+        }
+        if (failed == 0) return TC_OK;
+        return error(to_c(out[first].status),
+                     "tc_context_step: " + std::to_string(failed) + " of " + std::to_string(out.size()) +
+                         " cloths did not step (each is as it was before the call; the others stepped); "
+                         "the first, cloth " + std::to_string(first) + " in creation order: " + out[first].message);
+    });
+}
+
+TC_API tc_status tc_cloth_last_step_status(const tc_cloth* cloth, tc_status* out_status) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CLOTH(cloth, co);
+        TC_REQUIRE_PTR(out_status);
+        *out_status = co->last_step;
         return TC_OK;
     });
 }

@@ -7,7 +7,6 @@
 #include <memory>
 #include <new>
 #include <string>
-#include <unordered_set>
 #include <vector>
 
 #include "backends/cloth.h"
@@ -19,11 +18,12 @@ namespace tc::api {
 // The objects behind the handles.
 struct ContextObj {
     std::unique_ptr<tc::Backend> backend;
-    std::unordered_set<tc_cloth*> cloths;
+    std::vector<tc_cloth*> cloths;  // in creation order (tc_context_step's)
 };
 struct ClothObj {
     tc_context* ctx = nullptr;
     std::unique_ptr<tc::Cloth> impl;
+    tc_status last_step = 0;  // TC_OK (tc_cloth_last_step_status)
 };
 
 void set_error(const std::string& message);

@@ -5,6 +5,8 @@
 
 #include "backends/cloth_on.h"
 #include "backends/pd_frame_team.h"  // the frame job CpuExec::kHasFrameKernel promises
+#include "backends/pd_frames.h"
+#include "backends/step_cloths.h"
 #include "exec/cpu_exec.h"
 
 namespace tc {
@@ -39,6 +41,11 @@ public:
     }
     BackendKind kind() const override { return BackendKind::cpu; }
     std::string device_name() const override { return "CPU, " + std::to_string(ex_.threads()) + (ex_.threads() == 1 ? " thread" : " threads"); }
+    // A cloth a thread pays where each alone would wake the whole pool for
+    // every phase: from two cloths a thread (fewer would leave threads idle).
+    void step_cloths(Cloth* const* cloths, uint32_t count, float dt, StepOutcome* out) override {
+        step_cloths_on(ex_, cloths, count, dt, out, 2u * uint32_t(ex_.threads()));
+    }
     std::unique_ptr<Cloth> create_cloth(const HostMesh& m, const SolverParams& sp, const CutParams& cp) override {
         return std::make_unique<ClothOn<CpuExec>>(ex_, m, sp, cp);
     }

@@ -6,6 +6,8 @@
 #include "exec/cuda_exec.cuh"
 #include "backends/pd_frame_persistent.cuh"  // the frame kernel CudaExec::kHasFrameKernel promises
 #include "backends/cloth_on.h"
+#include "backends/pd_frames.cuh"
+#include "backends/step_cloths.h"
 
 namespace tc {
 
@@ -50,6 +52,10 @@ public:
     }
     BackendKind kind() const override { return BackendKind::cuda; }
     std::string device_name() const override { return name_; }
+    void step_cloths(Cloth* const* cloths, uint32_t count, float dt, StepOutcome* out) override {
+        ex_.activate();
+        step_cloths_on(ex_, cloths, count, dt, out, 2u);
+    }
     std::unique_ptr<Cloth> create_cloth(const HostMesh& m, const SolverParams& sp, const CutParams& cp) override {
         ex_.activate();
         return std::make_unique<ClothOn<CudaExec>>(ex_, m, sp, cp);

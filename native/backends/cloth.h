@@ -14,6 +14,7 @@
 #include "core/host_mesh.h"
 #include "core/math.h"
 #include "core/params.h"
+#include "core/status.h"
 #include "remesh/cut_timings.h"
 #include "remesh/knife.h"
 
@@ -133,6 +134,13 @@ public:
 
 enum class BackendKind { cpu, cuda };
 
+// How one cloth's step of a batch ended (Backend::step_cloths): Status::ok,
+// or the error its step() would have thrown, the cloth left as it was.
+struct StepOutcome {
+    Status status = Status::ok;
+    std::string message;
+};
+
 // Counters of a backend, for the benchmark.
 struct BackendStats {
     uint64_t launches = 0;  // kernel launches (CUDA) or parallel passes (CPU)
@@ -150,6 +158,13 @@ public:
     virtual double copy_bandwidth() = 0;
     virtual BackendKind kind() const = 0;
     virtual std::string device_name() const = 0;
+    // Steps each of count cloths (all made by this backend, each listed
+    // once) by dt as its step(dt) would, to the same bits, the solves of the
+    // small ones together: on CUDA one launch and one host wait for all of
+    // them, on the CPU each cloth on one thread of the pool
+    // (backends/step_cloths.h). out[i]: how cloths[i]'s step ended; a cloth
+    // that failed is as it was, and the others step all the same.
+    virtual void step_cloths(Cloth* const* cloths, uint32_t count, float dt, StepOutcome* out) = 0;
     // The mesh must have passed validate_mesh.
     virtual std::unique_ptr<Cloth> create_cloth(const HostMesh& mesh, const SolverParams& sp,
                                                 const CutParams& cp) = 0;

@@ -129,33 +129,75 @@ public:
     // error) leaves the cloth as it was before it (StepUndo).
     void step(float dt) override {
         if (st_.face_count == 0) return;  // everything melted
-        const uint32_t n = sp_.substeps ? sp_.substeps : 1;
-        const float h = dt / float(n);
-        Colliders col{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
-        SolverParams local = sp_;
-        local.ground_height -= anchor_.y;
+        const Frame f = open_frame(dt);
+        bool diverged = false;
+        try {
+            bool framed = false;  // one kernel for the whole frame: only where the backend has one
+            if constexpr (Ex::kHasFrameKernel)
+                framed = pd_frame_persistent(ex_, st_, scratch_, f.p, f.h, f.substeps, f.col, f.tethers);
+            if (!framed)
+                ex_.run_graph(graph_, graph_key(f.h),
+                              [&] { pd_substeps(ex_, st_, scratch_, f.p, f.h, f.substeps, f.col, f.tethers); });
+            diverged = pd_diverged(ex_, st_, scratch_);
+            ex_.stamp(kStepEnd);
+            step_seconds_ = ex_.seconds(kStepBegin, kStepEnd);
+        } catch (...) {
+            roll_back(undo_);
+            throw;
+        }
+        close_frame(dt, diverged);
+    }
+
+    // A step in three parts, so that the cloths of a batch
+    // (backends/step_cloths.h) solve their substeps together in between:
+    // open_frame does what comes before them, the caller runs them (the view
+    // of frame_view), close_frame does what comes after. Between open and
+    // close the caller may run nothing else on this cloth.
+    struct Frame {
+        SolverParams p;  // in the local frame (ground height shifted)
+        float h;         // the substep
+        uint32_t substeps;
+        Colliders col;
+        const Tethers* tethers;  // null: none
+    };
+    // Nothing is changed if it throws.
+    Frame open_frame(float dt) {
+        Frame f;
+        f.substeps = sp_.substeps ? sp_.substeps : 1;
+        f.h = dt / float(f.substeps);
+        f.col = Colliders{spheres_.data(), static_cast<uint32_t>(sphere_count_)};
+        f.p = sp_;
+        f.p.ground_height -= anchor_.y;
         bool new_tethers = false;  // timed on their own (last_tether_seconds); a failure changes nothing
-        const Tethers* teth = tethers_.for_step(ex_, st_, sp_.tether_scale > 0.0f, new_tethers);
+        f.tethers = tethers_.for_step(ex_, st_, sp_.tether_scale > 0.0f, new_tethers);
         if (new_tethers) ++version_;
         ex_.stamp(kStepBegin);
         pd_begin(ex_, st_, scratch_);  // keeps x and v for a rollback
-        StepUndo undo = begin_undo();
+        undo_ = begin_undo();
+        return f;
+    }
+    SubstepView frame_view(const Frame& f) { return substep_view(st_, scratch_, f.p, f.h, f.col, f.tethers); }
+    // diverged: what the substeps' flags said (the cloth is then restored and
+    // Status::diverged thrown); else heat, tears and the render targets, all
+    // or nothing as step().
+    void close_frame(float dt, bool diverged) {
         try {
-            bool framed = false;  // one kernel for the whole frame: only where the backend has one
-            if constexpr (Ex::kHasFrameKernel) framed = pd_frame_persistent(ex_, st_, scratch_, local, h, n, col, teth);
-            if (!framed)
-                ex_.run_graph(graph_, graph_key(h), [&] { pd_substeps(ex_, st_, scratch_, local, h, n, col, teth); });
-            pd_check(ex_, st_, scratch_);
-            ex_.stamp(kStepEnd);
-            step_seconds_ = ex_.seconds(kStepBegin, kStepEnd);
-            if (heat_on_) heat(dt, undo);
-            if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt, undo);
+            if (diverged) fail(Status::diverged, kDivergedMessage);
+            if (heat_on_) heat(dt, undo_);
+            if (sp_.tear_strain > 0.0f && st_.face_count) tear(dt, undo_);
             write_render_targets();
         } catch (...) {
-            roll_back(undo);
+            roll_back(undo_);
             throw;
         }
+        undo_ = StepUndo{};  // what a melt or a tear replaced goes now, not at the next step
     }
+    // An opened frame whose substeps never ran to the end (the batch's
+    // launch failed): back to the state before it.
+    void abandon_frame() noexcept { roll_back(undo_); }
+    void set_step_seconds(double s) { step_seconds_ = s; }
+    // Elements (faces + edges) the solve visits: what sizes a batch's teams.
+    uint32_t solve_elements() const { return st_.face_count + st_.topo.edge_count; }
 
     // A quarter of the mean vertex mass at creation (SolverParams::pull_mass_floor).
     float pull_mass_floor() const {
@@ -572,6 +614,7 @@ private:
     size_t sphere_count_ = 0;
     CutTimings timings_;
     double step_seconds_ = 0;
+    StepUndo undo_;  // of the step under way (open_frame to close_frame)
     typename Ex::GraphCache graph_;
     uint64_t version_ = 0;
     uint32_t tears_ = 0;

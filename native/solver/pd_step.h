@@ -366,17 +366,16 @@ void pd_begin(Ex& ex, ClothState& st, StepScratch& w) {
     w.bad.set_zero();
 }
 
-// After a frame's substeps: throws Status::diverged, with the state as it was
-// before the frame, if any vertex was flagged. The one host sync of a step.
+// After a frame's substeps: whether any vertex was flagged (the caller puts
+// the state back: StepScratch::x_frame, v_frame). The one host sync of a step.
 template <class Ex>
-void pd_check(Ex& ex, ClothState& st, StepScratch& w) {
-    const uint32_t V = st.vertex_count;
-    if (ex.reduce_max(w.bad.data(), V) == 0) return;
-    st.x.copy_from(w.x_frame, V);
-    st.v.copy_from(w.v_frame, V);
-    ex.sync();
-    fail(Status::diverged, "the step diverged (a position became non-finite or a speed passed max_speed); "
-                            "the cloth was restored to its state before the step");
+bool pd_diverged(Ex& ex, ClothState& st, StepScratch& w) {
+    return ex.reduce_max(w.bad.data(), st.vertex_count) != 0;
 }
+
+// What a diverged step says (Status::diverged).
+constexpr const char* kDivergedMessage =
+    "the step diverged (a position became non-finite or a speed passed max_speed); "
+    "the cloth was restored to its state before the step";
 
 }  // namespace tc

@@ -1,0 +1,97 @@
+// step_cloths.h - many cloths of one backend stepped at once
+// (Backend::step_cloths). A game has many small cloths, and a small cloth's
+// frame is bound by its barriers and launches, not by its work: the GPU
+// runs a 10k-face cloth's frame in about 1 ms however little it does between
+// barriers, and the CPU's pool wakes its threads for every phase. So the
+// cloths small enough go through pd_frames (backends/pd_frames.h, .cuh) as
+// one batch: each cloth's frame on one team that is only its own (a CUDA
+// block, a thread of the pool), all the teams at once, and one host wait
+// for every cloth's divergence flag. What comes before and after the
+// substeps (tethers, heat, tears, render targets) is each cloth's own, as in
+// ClothOn::step, so each cloth ends as its own step would leave it.
+//
+// In:  count cloths made by this backend (ClothOn<Ex>), each once; dt.
+//      min_batch: the fewest small cloths worth a batch (fewer step alone).
+// Out: out[i], how cloths[i]'s step ended.
+#pragma once
+
+#include <new>
+#include <vector>
+
+#include "backends/cloth_on.h"
+
+namespace tc {
+
+template <class F>
+StepOutcome outcome_of(F&& f) noexcept {
+    try {
+        f();
+        return StepOutcome{};
+    } catch (const Error& e) {
+        return StepOutcome{e.status(), e.what()};
+    } catch (const std::bad_alloc&) {
+        return StepOutcome{Status::out_of_memory, "host memory ran out"};
+    } catch (const std::exception& e) {
+        return StepOutcome{Status::internal, std::string("internal error: ") + e.what()};
+    } catch (...) {
+        return StepOutcome{Status::internal, "internal error: unknown exception"};
+    }
+}
+
+// The most elements (faces + edges) of a cloth whose frame one team runs:
+// past it a cloth fills the device (or the pool) on its own and steps alone.
+constexpr uint32_t kBatchMaxElements = 32768;
+
+template <class Ex>
+void step_cloths_on(Ex& ex, Cloth* const* cloths, uint32_t count, float dt, StepOutcome* out, uint32_t min_batch) {
+    std::vector<uint32_t> small;
+    for (uint32_t i = 0; i < count; ++i) {
+        auto* c = static_cast<ClothOn<Ex>*>(cloths[i]);
+        if (c->face_count() > 0 && c->solve_elements() <= kBatchMaxElements) small.push_back(i);
+    }
+    if (small.size() < min_batch) small.clear();
+    std::vector<uint8_t> batched(count, 0);
+    for (uint32_t i : small) batched[i] = 1;
+    for (uint32_t i = 0; i < count; ++i)
+        if (!batched[i]) out[i] = outcome_of([&] { cloths[i]->step(dt); });
+    if (small.empty()) return;
+
+    // before the substeps, each cloth on its own; one that fails is out of the batch
+    std::vector<uint32_t> opened;
+    std::vector<SubstepView> views;
+    std::vector<uint32_t> substeps;
+    opened.reserve(small.size());
+    views.reserve(small.size());
+    substeps.reserve(small.size());
+    for (uint32_t i : small) {
+        auto* c = static_cast<ClothOn<Ex>*>(cloths[i]);
+        out[i] = outcome_of([&] {
+            const typename ClothOn<Ex>::Frame f = c->open_frame(dt);
+            views.push_back(c->frame_view(f));
+            substeps.push_back(f.substeps);
+            opened.push_back(i);
+        });
+    }
+    if (opened.empty()) return;
+
+    std::vector<uint32_t> diverged(opened.size(), 0);
+    double seconds = 0;
+    const StepOutcome solved = outcome_of([&] {
+        ex.stamp(kStepBegin);
+        pd_frames(ex, views.data(), substeps.data(), uint32_t(opened.size()), diverged.data());
+        ex.stamp(kStepEnd);
+        seconds = ex.seconds(kStepBegin, kStepEnd);
+    });
+    for (size_t k = 0; k < opened.size(); ++k) {
+        auto* c = static_cast<ClothOn<Ex>*>(cloths[opened[k]]);
+        if (solved.status != Status::ok) {
+            c->abandon_frame();
+            out[opened[k]] = solved;
+            continue;
+        }
+        c->set_step_seconds(seconds);  // the batch's solve: the cloths' shares of it are not told apart
+        out[opened[k]] = outcome_of([&] { c->close_frame(dt, diverged[k] != 0); });
+    }
+}
+
+}  // namespace tc
