@@ -5,6 +5,7 @@
 //
 //   tearcloth_bench [--backend cuda|cpu|both] [--threads N] [--iterations N]
 //                   [--frames N] [--sweep-max FACES] [--cpu-sweep-max FACES]
+//                   [--many N] [--cpu-many N] [--many-faces FACES]
 //                   [--scenes DIR] [--json FILE]
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -29,6 +30,7 @@ struct Options {
     int threads = 0, iterations = 8, frames = 120, reps = 5;
     int cpu_frames = 20, cpu_reps = 1;  // the CPU is a thousand times slower: fewer samples
     uint32_t sweep_max = 2000000, cpu_sweep_max = 160000;
+    uint32_t many = 100, cpu_many = 8, many_faces = 10000;  // the many-cloths scene: cloths and faces each
     bool reorder = true;  // the scene meshes renumbered as tc_mesh_reorder does, as a host would on import
 };
 
@@ -329,6 +331,55 @@ struct Bench {
                            {"heat_phase", summary_json(sh)}});
     }
 
+    // Many small cloths, as a game has them: count curtains of `faces` faces
+    // each, stepped together (Backend::step_cloths, as tc_context_step does)
+    // and, for comparison, the same cloths one by one. Host clock: the batch
+    // ends with its host wait, so the device's work is in it.
+    void many_cloths(uint32_t count, uint32_t faces) {
+        if (count == 0) return;
+        const tc::HostMesh m = tcb::grid_with_faces(faces);
+        std::vector<std::unique_ptr<tc::Cloth>> cloths;
+        std::vector<tc::Cloth*> list;
+        for (uint32_t i = 0; i < count; ++i) {
+            cloths.push_back(curtain(m));
+            list.push_back(cloths.back().get());
+        }
+        std::vector<tc::StepOutcome> outcomes(count);
+        auto batch = [&] { be->step_cloths(list.data(), count, 1.0f / 60.0f, outcomes.data()); };
+        auto alone = [&] {
+            for (tc::Cloth* c : list) c->step(1.0f / 60.0f);
+        };
+        for (int w = 0; w < 3; ++w) batch(), alone();
+        std::vector<double> together, apart, waits;
+        const int frames = std::max(5, opt.frames / 2);
+        for (int f = 0; f < frames; ++f) {
+            const tc::BackendStats s0 = be->stats();
+            auto t0 = std::chrono::steady_clock::now();
+            batch();
+            together.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+            waits.push_back(double(be->stats().host_waits - s0.host_waits));
+            t0 = std::chrono::steady_clock::now();
+            alone();
+            apart.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+        }
+        uint32_t failed = 0;
+        for (const tc::StepOutcome& o : outcomes) failed += o.status != tc::Status::ok;
+        const Summary tg = tcb::summarize(together), ap = tcb::summarize(apart);
+        const std::string label = std::to_string(count) + " cloths x " + std::to_string(m.faces.size() / 3);
+        std::printf("%-6s %-22s %9zu %10.3f %10s %10.3f %10s %8s  (together; one by one %.3f ms, %.0f host wait(s), %u failed)\n",
+                    name.c_str(), label.c_str(), size_t(count) * (m.faces.size() / 3), tg.median * 1e3, "-",
+                    tg.median * 1e3, "-", "-", ap.median * 1e3, tcb::summarize(waits).median, failed);
+        out.push_back(json{{"backend", name},
+                           {"scene", "many cloths"},
+                           {"cloths", count},
+                           {"faces_each", uint32_t(m.faces.size() / 3)},
+                           {"iterations", opt.iterations}, {"substeps", params().substeps},
+                           {"frame_together", summary_json(tg)},
+                           {"frame_one_by_one", summary_json(ap)},
+                           {"host_waits_together", tcb::summarize(waits).median},
+                           {"failed", failed}});
+    }
+
     void sweep(uint32_t max_faces) {
         for (uint32_t target : {10000u, 40000u, 160000u, 640000u, 1000000u, 2000000u}) {
             if (target > max_faces) break;
@@ -378,6 +429,9 @@ int main(int argc, char** argv) {
     app.add_option("--cpu-reps", opt.cpu_reps, "repetitions of scene 16 on the CPU");
     app.add_option("--sweep-max", opt.sweep_max, "largest sweep size on the GPU (faces)");
     app.add_option("--cpu-sweep-max", opt.cpu_sweep_max, "largest sweep size on the CPU (faces)");
+    app.add_option("--many", opt.many, "cloths of the many-cloths scene on the GPU (0: none)");
+    app.add_option("--cpu-many", opt.cpu_many, "cloths of the many-cloths scene on the CPU (0: none)");
+    app.add_option("--many-faces", opt.many_faces, "faces of each cloth of the many-cloths scene");
     app.add_option("--scenes", opt.scenes, "folder with cloth_*.obj");
     app.add_option("--json", opt.json_path, "where to write the results");
     app.add_flag("--reorder,!--no-reorder", opt.reorder,
@@ -421,6 +475,7 @@ int main(int argc, char** argv) {
             bench.scene18("cloth_9022.obj", "18b pull tear");
             bench.scene19("cloth_2822.obj", "19a heat melt");
             bench.scene19("cloth_9022.obj", "19b heat melt");
+            bench.many_cloths(b == "cuda" ? opt.many : opt.cpu_many, opt.many_faces);
             bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
             all[b] = json{{"device", bench.be->device_name()},
                           {"copy_bandwidth_GBps", bench.bandwidth * 1e-9},

@@ -15,6 +15,7 @@ add_executable(capi_tests
   test_mesh_reorder.cpp
   test_desc.cpp
   test_step.cpp
+  test_context_step.cpp
   test_pins.cpp
   test_colliders.cpp
   test_heat.cpp
