@@ -403,6 +403,14 @@ namespace TearCloth
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern Status tc_cloth_step(IntPtr cloth, float dt);
 
+        /// <summary>Since 1.8.</summary>
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_context_step(IntPtr ctx, float dt);
+
+        /// <summary>Since 1.8.</summary>
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_cloth_last_step_status(IntPtr cloth, out Status status);
+
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern Status tc_cloth_pin(IntPtr cloth, uint vertex, float* targetXyz);
 

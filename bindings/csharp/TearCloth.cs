@@ -281,6 +281,16 @@ namespace TearCloth
             }
         }
 
+        /// <summary>Steps every cloth of the context by dt seconds, each as
+        /// <see cref="Cloth.Step"/> would, in one call (on CUDA one launch and one
+        /// wait for all the small ones). A cloth that fails is left as it was and
+        /// the others step; the first failure is thrown, and
+        /// <see cref="Cloth.LastStepStatus"/> tells each cloth's.</summary>
+        public void Step(float dt)
+        {
+            using (var l = Acquire()) Check.Ok(Native.tc_context_step(l.Raw, dt));
+        }
+
         /// <summary>Destroys the context and every cloth made from it; those Cloth
         /// objects then throw ObjectDisposedException.</summary>
         public void Dispose()
@@ -462,6 +472,20 @@ namespace TearCloth
         public void Step(float dt)
         {
             using (var l = Acquire()) Check.Ok(Native.tc_cloth_step(l.Raw, dt));
+        }
+
+        /// <summary>How the last step (<see cref="Step"/> or <see cref="Context.Step"/>) ended.</summary>
+        public Status LastStepStatus
+        {
+            get
+            {
+                using (var l = Acquire())
+                {
+                    Status s;
+                    Check.Ok(Native.tc_cloth_last_step_status(l.Raw, out s));
+                    return s;
+                }
+            }
         }
 
         /// <summary>Holds a vertex at a world position; pinning a pinned vertex moves its target.</summary>

@@ -60,6 +60,14 @@ public:
         check(without_gil([&](tc_cloth* cloth) { return tc_cloth_step(cloth, dt_f32); }));
     }
 
+    // tc_cloth_last_step_status
+    int32_t last_step_status() {
+        std::lock_guard<std::mutex> lock(ctx_->mutex());
+        tc_status s = TC_OK;
+        check(tc_cloth_last_step_status(handle(), &s));
+        return s;
+    }
+
     void pin(int64_t vertex, const py::object& target) {
         std::lock_guard<std::mutex> lock(ctx_->mutex());
         tc_cloth* cloth = handle();

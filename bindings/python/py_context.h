@@ -96,6 +96,23 @@ public:
         }
     }
 
+    // tc_context_step: every cloth of the context, the GIL released.
+    void step(double dt) {
+        const float dt_f32 = static_cast<float>(dt);
+        tc_status status = TC_OK;
+        bool closed = false;
+        {
+            py::gil_scoped_release nogil;
+            std::lock_guard<std::mutex> lock(mu_);
+            if (!h_)
+                closed = true;
+            else
+                status = tc_context_step(h_, dt_f32);
+        }
+        if (closed) throw_closed("context");
+        check(status);
+    }
+
     void attach(Cloth* cloth) { cloths_.push_back(cloth); }
     void detach(Cloth* cloth) { cloths_.erase(std::remove(cloths_.begin(), cloths_.end(), cloth), cloths_.end()); }
 

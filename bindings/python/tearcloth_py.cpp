@@ -146,6 +146,10 @@ void bind_context(py::module_& m) {
         .def_property_readonly("device_name", &Context::device_name)
         .def_property_readonly("closed", &Context::closed)
         .def("close", &Context::close)
+        .def("step", &Context::step, py::arg("dt"),
+             "Steps every cloth of the context by dt seconds (tc_context_step), each as Cloth.step would. "
+             "A cloth that fails is left as it was and the others step; the first failure is raised "
+             "(see Cloth.last_step_status).")
         .def("__enter__", [](py::object self) { return self; })
         .def("__exit__", [](Context& self, py::args) { self.close(); })
         .def(
@@ -186,6 +190,8 @@ void bind_cloth_lifetime(ClothClass& cloth_class) {
 // the desc.
 void bind_cloth_inputs(ClothClass& cloth_class) {
     cloth_class.def("step", &Cloth::step, py::arg("dt"), "Advances by dt seconds (0 < dt <= 1).")
+        .def_property_readonly("last_step_status", &Cloth::last_step_status,
+                               "How the last step (Cloth.step or Context.step) ended: a tc_status value, 0 = OK.")
         .def("pin", &Cloth::pin, py::arg("vertex"), py::arg("target") = py::none(),
              "Pins a vertex at target (x, y, z); None pins it where it is now.")
         .def("set_pins", &Cloth::set_pins, py::arg("vertices"), py::arg("targets"),

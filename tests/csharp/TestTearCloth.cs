@@ -661,6 +661,59 @@ static unsafe class TestTearCloth
         }
     }
 
+    // Context.Step: every cloth as its own Step leaves it, to the bit; a
+    // diverged cloth is named and put back, the others step.
+    static void TestContextStep()
+    {
+        using (var together = NewContext())
+        using (var apart = NewContext())
+        {
+            var a = new List<Cloth>();
+            var b = new List<Cloth>();
+            for (uint k = 0; k < 5; ++k)
+            {
+                a.Add(Cloth.CreateGrid(together, Floor(5 + 2 * k, 1.0f)));
+                b.Add(Cloth.CreateGrid(apart, Floor(5 + 2 * k, 1.0f)));
+                a[(int)k].Pin(0, new Vector3(-0.5f, 1.0f, -0.5f));
+                b[(int)k].Pin(0, new Vector3(-0.5f, 1.0f, -0.5f));
+            }
+            for (int f = 0; f < 12; ++f)
+            {
+                together.Step(Dt);
+                foreach (Cloth c in b) c.Step(Dt);
+            }
+            bool same = true;
+            for (int k = 0; k < a.Count; ++k)
+            {
+                Vector3[] pa = Positions(a[k]), pb = Positions(b[k]);
+                same &= pa.Length == pb.Length;
+                for (int i = 0; same && i < pa.Length; ++i) same &= pa[i] == pb[i];
+                same &= a[k].LastStepStatus == Status.Ok;
+            }
+            Check(same, "Context.Step leaves every cloth as its own Step does, to the bit");
+
+            ClothDesc wildDesc = ClothDesc.Default;
+            wildDesc.MaxSpeed = 0.01f;  // one step of gravity passes it
+            using (var wild = Cloth.CreateGrid(together, Floor(4, 1.0f), wildDesc))
+            {
+                Vector3[] before = Positions(wild);
+                Vector3 calmBefore = Positions(a[0])[3];
+                var e = ThrowsStatus(Status.Diverged, "tc_context_step", () => together.Step(Dt), "a diverging cloth");
+                if (e != null) Check(e.Message.Contains("1 of 6"), "the message counts the failures: " + e.Message);
+                Check(wild.LastStepStatus == Status.Diverged, "the diverged cloth's LastStepStatus");
+                Check(a[0].LastStepStatus == Status.Ok, "the others' LastStepStatus");
+                Vector3[] after = Positions(wild);
+                bool kept = true;
+                for (int i = 0; i < after.Length; ++i) kept &= after[i] == before[i];
+                Check(kept, "the diverged cloth is as it was before the step");
+                Check(Positions(a[0])[3] != calmBefore, "the others stepped");
+            }
+            ThrowsStatus(Status.InvalidArgument, "dt", () => together.Step(0), "Context.Step dt 0");
+            foreach (Cloth c in a) c.Dispose();
+            foreach (Cloth c in b) c.Dispose();
+        }
+    }
+
     static void TestPins()
     {
         using (var ctx = NewContext())
@@ -1499,6 +1552,7 @@ static unsafe class TestTearCloth
         Run("create mesh", TestCreateMesh);
         Run("mesh reorder", TestMeshReorder);
         Run("step, gravity and Desc", TestStepGravity);
+        Run("context step", TestContextStep);
         Run("pins", TestPins);
         Run("SetPins", TestSetPins);
         Run("pulls", TestPull);

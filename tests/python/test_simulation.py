@@ -3,6 +3,7 @@ colliders and determinism."""
 import numpy as np
 import pytest
 
+import tearcloth
 import tcutil
 
 DT = 1.0 / 60.0
@@ -312,3 +313,44 @@ def test_cuda_agrees_with_cpu(ctx, make_ctx, backend):
     np.testing.assert_array_equal(gpu.indices, cpu.indices)
     np.testing.assert_allclose(gpu.positions, cpu.positions, atol=1e-4)
     np.testing.assert_allclose(gpu.normals, cpu.normals, atol=1e-3)
+
+
+def test_context_step_steps_every_cloth_as_its_own_step(make_ctx):
+    """Context.step (tc_context_step) against the same cloths stepped one by
+    one in a second context: the same bits, while one is cut between frames
+    and one hangs lower each frame."""
+    together, apart = make_ctx(), make_ctx()
+    pairs = []
+    for k in range(6):
+        pairs.append(tuple(_hang(c, res=6 + 2 * k)[0] for c in (together, apart)))
+    for f in range(25):
+        if f == 8:
+            for cloth in pairs[1]:
+                cloth.cut_rest([(-0.1, 0.5, 0.0), (1.1, 0.55, 0.0)], (0.0, 0.0, 0.2))
+        for cloth in pairs[3]:
+            cloth.pull(0, (0.0, -0.05 * f, 0.0))
+        together.step(DT)
+        for _, cloth in pairs:
+            cloth.step(DT)
+        for a, b in pairs:
+            np.testing.assert_array_equal(a.indices, b.indices)
+            np.testing.assert_array_equal(a.positions, b.positions)
+            np.testing.assert_array_equal(a.velocities, b.velocities)
+            assert a.last_step_status == 0
+    assert pairs[1][0].piece_count() == 2  # the cut across separated it
+
+
+def test_context_step_names_a_diverged_cloth_and_steps_the_others(ctx):
+    calm = [_hang(ctx, res=6)[0] for _ in range(4)]
+    wild = ctx.create_grid(res_u=6, res_v=6, max_speed=0.01)  # one step of gravity passes it
+    x_wild = wild.positions
+    x_calm = [c.positions for c in calm]
+    with pytest.raises(tearcloth.Error) as e:
+        ctx.step(DT)
+    assert e.value.status == tearcloth.ERROR_DIVERGED
+    assert "1 of 5" in e.value.message
+    assert wild.last_step_status == tearcloth.ERROR_DIVERGED
+    np.testing.assert_array_equal(wild.positions, x_wild)
+    for c, x in zip(calm, x_calm):
+        assert c.last_step_status == 0
+        assert np.abs(c.positions - x).max() > 1e-5
