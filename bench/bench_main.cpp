@@ -6,6 +6,7 @@
 //   tearcloth_bench [--backend cuda|cpu|both] [--threads N] [--iterations N]
 //                   [--frames N] [--sweep-max FACES] [--cpu-sweep-max FACES]
 //                   [--many N] [--cpu-many N] [--many-faces FACES]
+//                   [--only 16,17,18,19,many,sweep]
 //                   [--scenes DIR] [--json FILE]
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -31,6 +32,7 @@ struct Options {
     int cpu_frames = 20, cpu_reps = 1;  // the CPU is a thousand times slower: fewer samples
     uint32_t sweep_max = 2000000, cpu_sweep_max = 160000;
     uint32_t many = 100, cpu_many = 8, many_faces = 10000;  // the many-cloths scene: cloths and faces each
+    std::string only;  // comma-separated scene groups to run (16,17,18,19,many,sweep); empty: all
     bool reorder = true;  // the scene meshes renumbered as tc_mesh_reorder does, as a host would on import
 };
 
@@ -432,6 +434,7 @@ int main(int argc, char** argv) {
     app.add_option("--many", opt.many, "cloths of the many-cloths scene on the GPU (0: none)");
     app.add_option("--cpu-many", opt.cpu_many, "cloths of the many-cloths scene on the CPU (0: none)");
     app.add_option("--many-faces", opt.many_faces, "faces of each cloth of the many-cloths scene");
+    app.add_option("--only", opt.only, "run only these scene groups, comma-separated: 16,17,18,19,many,sweep");
     app.add_option("--scenes", opt.scenes, "folder with cloth_*.obj");
     app.add_option("--json", opt.json_path, "where to write the results");
     app.add_flag("--reorder,!--no-reorder", opt.reorder,
@@ -467,16 +470,25 @@ int main(int argc, char** argv) {
             std::printf("# %s: %s, copy bandwidth %.0f GB/s (read + write); scene meshes %s\n", b.c_str(),
                         bench.be->device_name().c_str(), bench.bandwidth * 1e-9,
                         opt.reorder ? "reordered (tc_mesh_reorder)" : "in their files' order");
-            bench.scene16("cloth_2822.obj", "16a six cuts");
-            bench.scene16("cloth_9022.obj", "16b six cuts");
-            bench.scene16("cloth_38298.obj", "16c six cuts");
-            bench.scene17("cloth_38298.obj");
-            bench.scene18("cloth_2822.obj", "18a pull tear");
-            bench.scene18("cloth_9022.obj", "18b pull tear");
-            bench.scene19("cloth_2822.obj", "19a heat melt");
-            bench.scene19("cloth_9022.obj", "19b heat melt");
-            bench.many_cloths(b == "cuda" ? opt.many : opt.cpu_many, opt.many_faces);
-            bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
+            auto wanted = [&](const char* group) {
+                return opt.only.empty() || ("," + opt.only + ",").find("," + std::string(group) + ",") != std::string::npos;
+            };
+            if (wanted("16")) {
+                bench.scene16("cloth_2822.obj", "16a six cuts");
+                bench.scene16("cloth_9022.obj", "16b six cuts");
+                bench.scene16("cloth_38298.obj", "16c six cuts");
+            }
+            if (wanted("17")) bench.scene17("cloth_38298.obj");
+            if (wanted("18")) {
+                bench.scene18("cloth_2822.obj", "18a pull tear");
+                bench.scene18("cloth_9022.obj", "18b pull tear");
+            }
+            if (wanted("19")) {
+                bench.scene19("cloth_2822.obj", "19a heat melt");
+                bench.scene19("cloth_9022.obj", "19b heat melt");
+            }
+            if (wanted("many")) bench.many_cloths(b == "cuda" ? opt.many : opt.cpu_many, opt.many_faces);
+            if (wanted("sweep")) bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
             all[b] = json{{"device", bench.be->device_name()},
                           {"copy_bandwidth_GBps", bench.bandwidth * 1e-9},
                           {"meshes_reordered", opt.reorder},

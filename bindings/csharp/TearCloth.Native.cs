@@ -1,4 +1,4 @@
-// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.7)
+// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.8)
 // as P/Invoke declarations and blittable structs, one to one with the header.
 //
 // Everything here is blittable: handles are IntPtr, buffers are raw

@@ -80,6 +80,7 @@ class ClothOn final : public Cloth {
     // new rest frames are moved aside, not copied; the rest are host values.
     struct StepUndo {
         bool state_kept = false, con_kept = false, heat_kept = false;
+        bool frame_kept = true;  // StepScratch::x_frame, v_frame hold the frame's start
         ClothState state;  // the state before its first replacement this step
         Constraints con;   // the constraints before new rest frames replaced them
         CrackTips::Saved tips;
@@ -150,8 +151,8 @@ public:
 
     // A step in three parts, so that the cloths of a batch
     // (backends/step_cloths.h) solve their substeps together in between:
-    // open_frame does what comes before them, the caller runs them (the view
-    // of frame_view), close_frame does what comes after. Between open and
+    // open_frame does what comes before them, the caller runs them (as
+    // batched_view says), close_frame does what comes after. Between open and
     // close the caller may run nothing else on this cloth.
     struct Frame {
         SolverParams p;  // in the local frame (ground height shifted)
@@ -160,8 +161,9 @@ public:
         Colliders col;
         const Tethers* tethers;  // null: none
     };
-    // Nothing is changed if it throws.
-    Frame open_frame(float dt) {
+    // Nothing is changed if it throws. batched: the batch's teams keep x and
+    // v and clear the flags (BatchedFrame, keep_vertex), and time the solve.
+    Frame open_frame(float dt, bool batched = false) {
         Frame f;
         f.substeps = sp_.substeps ? sp_.substeps : 1;
         f.h = dt / float(f.substeps);
@@ -171,16 +173,24 @@ public:
         bool new_tethers = false;  // timed on their own (last_tether_seconds); a failure changes nothing
         f.tethers = tethers_.for_step(ex_, st_, sp_.tether_scale > 0.0f, new_tethers);
         if (new_tethers) ++version_;
-        ex_.stamp(kStepBegin);
-        pd_begin(ex_, st_, scratch_);  // keeps x and v for a rollback
+        if (batched) {
+            pd_prepare(ex_, st_, scratch_);
+        } else {
+            ex_.stamp(kStepBegin);
+            pd_begin(ex_, st_, scratch_);  // keeps x and v for a rollback
+        }
         undo_ = begin_undo();
+        undo_.frame_kept = !batched;  // a batch keeps them once its launch ran (close_frame)
         return f;
     }
-    SubstepView frame_view(const Frame& f) { return substep_view(st_, scratch_, f.p, f.h, f.col, f.tethers); }
+    BatchedFrame batched_view(const Frame& f) {
+        return batched_frame(st_, scratch_, f.p, f.h, f.substeps, f.col, f.tethers);
+    }
     // diverged: what the substeps' flags said (the cloth is then restored and
     // Status::diverged thrown); else heat, tears and the render targets, all
     // or nothing as step().
     void close_frame(float dt, bool diverged) {
+        undo_.frame_kept = true;  // the substeps ran, so x and v of the frame's start are kept
         try {
             if (diverged) fail(Status::diverged, kDivergedMessage);
             if (heat_on_) heat(dt, undo_);
@@ -193,7 +203,8 @@ public:
         undo_ = StepUndo{};  // what a melt or a tear replaced goes now, not at the next step
     }
     // An opened frame whose substeps never ran to the end (the batch's
-    // launch failed): back to the state before it.
+    // launch failed): back to the state before it (x and v as they are,
+    // since what the batch kept of them cannot be trusted).
     void abandon_frame() noexcept { roll_back(undo_); }
     void set_step_seconds(double s) { step_seconds_ = s; }
     // Elements (faces + edges) the solve visits: what sizes a batch's teams.
@@ -551,8 +562,10 @@ private:
                 st_.temperature.copy_from(heat_undo_.temperature, V);
                 st_.shrink.copy_from(heat_undo_.shrink, V);
             }
-            st_.x.copy_from(scratch_.x_frame, V);
-            st_.v.copy_from(scratch_.v_frame, V);
+            if (u.frame_kept) {
+                st_.x.copy_from(scratch_.x_frame, V);
+                st_.v.copy_from(scratch_.v_frame, V);
+            }
             tips_.restore(u.tips);
             ex_.sync();
         } catch (...) {

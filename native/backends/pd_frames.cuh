@@ -8,7 +8,7 @@
 // The GPU half of pd_frames.h; every item is computed as pd_substeps
 // computes it, so each cloth ends with the bits its own step gives.
 //
-// In:  count substep views (pd_step.h) and their substeps, in host memory.
+// In:  count frames (BatchedFrame, pd_step.h), in host memory.
 // Out: diverged[c] = 1 if cloth c flagged a vertex, else 0, in host memory
 //      after the launch's one host wait.
 #pragma once
@@ -24,16 +24,20 @@ namespace tc {
 constexpr uint32_t kFramesBlock = 512;
 
 __global__ void __launch_bounds__(kFramesBlock)
-    tc_pd_frames_kernel(const SubstepView* views, const uint32_t* substeps, uint32_t* diverged) {
-    // the view in shared memory: every phase item reads its pointers, and
-    // from there they cost a broadcast, not a global load
-    static_assert(sizeof(SubstepView) % sizeof(uint32_t) == 0, "copied as words");
-    __shared__ alignas(16) uint32_t words[sizeof(SubstepView) / sizeof(uint32_t)];
-    const uint32_t* src = reinterpret_cast<const uint32_t*>(views + blockIdx.x);
-    for (uint32_t i = threadIdx.x; i < sizeof(SubstepView) / sizeof(uint32_t); i += blockDim.x) words[i] = src[i];
+    tc_pd_frames_kernel(const BatchedFrame* frames, uint32_t* diverged) {
+    // the frame in shared memory: every phase item reads the view's
+    // pointers, and from there they cost a broadcast, not a global load
+    constexpr uint32_t kWords = sizeof(BatchedFrame) / sizeof(uint32_t);
+    static_assert(sizeof(BatchedFrame) % sizeof(uint32_t) == 0, "copied as words");
+    __shared__ alignas(16) uint32_t words[kWords];
+    const uint32_t* src = reinterpret_cast<const uint32_t*>(frames + blockIdx.x);
+    for (uint32_t i = threadIdx.x; i < kWords; i += blockDim.x) words[i] = src[i];
     __syncthreads();
-    const SubstepView& q = *reinterpret_cast<const SubstepView*>(words);
-    SubstepSchedule schedule(q.p, substeps[blockIdx.x]);
+    const BatchedFrame& b = *reinterpret_cast<const BatchedFrame*>(words);
+    const SubstepView& q = b.q;
+    for (uint32_t i = threadIdx.x; i < q.V; i += blockDim.x) keep_vertex(b, i);
+    __syncthreads();
+    SubstepSchedule schedule(q.p, b.substeps);
     for (PhaseStep s; schedule.next(s);) {
         const uint32_t n = phase_items(q, s.phase);
         for (uint32_t i = threadIdx.x; i < n; i += blockDim.x) run_phase_item(q, s, i);
@@ -45,14 +49,12 @@ __global__ void __launch_bounds__(kFramesBlock)
     if (threadIdx.x == 0) diverged[blockIdx.x] = any ? 1u : 0u;
 }
 
-inline void pd_frames(CudaExec& ex, const SubstepView* views, const uint32_t* substeps, uint32_t count,
-                      uint32_t* diverged) {
+inline void pd_frames(CudaExec& ex, const BatchedFrame* frames, uint32_t count, uint32_t* diverged) {
     if (count == 0) return;
-    Array<SubstepView> v(ex.memory(), count);
-    Array<uint32_t> n(ex.memory(), count), d(ex.memory(), count);
-    v.upload(views, count);  // pageable: staged by the copy, no wait
-    n.upload(substeps, count);
-    tc_pd_frames_kernel<<<count, kFramesBlock, 0, ex.stream()>>>(v.data(), n.data(), d.data());
+    Array<BatchedFrame> f(ex.memory(), count);
+    Array<uint32_t> d(ex.memory(), count);
+    f.upload(frames, count);  // pageable: staged by the copy, no wait
+    tc_pd_frames_kernel<<<count, kFramesBlock, 0, ex.stream()>>>(f.data(), d.data());
     TC_CUDA(cudaGetLastError());
     ex.count_launch();
     d.download(diverged, count);  // the batch's one host wait

@@ -5,7 +5,7 @@
 // pd_frames.cuh. Each item is computed as pd_substeps computes it, so every
 // cloth ends with the bits its own step gives.
 //
-// In:  count substep views (pd_step.h) and their substeps.
+// In:  count frames (BatchedFrame, pd_step.h).
 // Out: diverged[c] = 1 if cloth c flagged a vertex, else 0.
 #pragma once
 
@@ -14,11 +14,12 @@
 
 namespace tc {
 
-inline void pd_frames(CpuExec& ex, const SubstepView* views, const uint32_t* substeps, uint32_t count,
-                      uint32_t* diverged) {
+inline void pd_frames(CpuExec& ex, const BatchedFrame* frames, uint32_t count, uint32_t* diverged) {
     ex.run_chunks(int(count), [&](int c) {
-        const SubstepView& q = views[c];
-        SubstepSchedule schedule(q.p, substeps[c]);
+        const BatchedFrame& b = frames[c];
+        const SubstepView& q = b.q;
+        for (uint32_t i = 0; i < q.V; ++i) keep_vertex(b, i);
+        SubstepSchedule schedule(q.p, b.substeps);
         for (PhaseStep s; schedule.next(s);) run_phase_share(q, s, 0, 1);
         uint32_t any = 0;
         for (uint32_t i = 0; i < q.V; ++i) any |= q.bad[i];

@@ -58,17 +58,13 @@ void step_cloths_on(Ex& ex, Cloth* const* cloths, uint32_t count, float dt, Step
 
     // before the substeps, each cloth on its own; one that fails is out of the batch
     std::vector<uint32_t> opened;
-    std::vector<SubstepView> views;
-    std::vector<uint32_t> substeps;
+    std::vector<BatchedFrame> frames;
     opened.reserve(small.size());
-    views.reserve(small.size());
-    substeps.reserve(small.size());
+    frames.reserve(small.size());
     for (uint32_t i : small) {
         auto* c = static_cast<ClothOn<Ex>*>(cloths[i]);
         out[i] = outcome_of([&] {
-            const typename ClothOn<Ex>::Frame f = c->open_frame(dt);
-            views.push_back(c->frame_view(f));
-            substeps.push_back(f.substeps);
+            frames.push_back(c->batched_view(c->open_frame(dt, true)));
             opened.push_back(i);
         });
     }
@@ -78,7 +74,7 @@ void step_cloths_on(Ex& ex, Cloth* const* cloths, uint32_t count, float dt, Step
     double seconds = 0;
     const StepOutcome solved = outcome_of([&] {
         ex.stamp(kStepBegin);
-        pd_frames(ex, views.data(), substeps.data(), uint32_t(opened.size()), diverged.data());
+        pd_frames(ex, frames.data(), uint32_t(opened.size()), diverged.data());
         ex.stamp(kStepEnd);
         seconds = ex.seconds(kStepBegin, kStepEnd);
     });

@@ -334,7 +334,7 @@ TC_HD TC_INLINE void run_phase_item(const SubstepView& q, const PhaseStep& s, ui
 // SubstepSchedule), so that a whole frame can be captured as one CUDA graph.
 // Vertices whose position turns non-finite or whose speed passes
 // p.max_speed are flagged in w.bad (which the caller clears and checks once
-// per frame: see pd_check). w.ensure() must have run.
+// per frame: see pd_diverged). w.ensure() must have run.
 template <class Ex>
 void pd_substeps(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, float dt, uint32_t substeps,
                  Colliders col, const Tethers* tethers = nullptr) {
@@ -356,14 +356,42 @@ void pd_substeps(Ex& ex, ClothState& st, StepScratch& w, const SolverParams& p, 
     }
 }
 
+// The work arrays of a frame, sized for the cloth as it is now.
+template <class Ex>
+void pd_prepare(Ex& ex, ClothState& st, StepScratch& w) {
+    w.ensure(ex.memory(), st.vertex_count, st.face_count, st.con.hinge_terms);
+}
+
 // Before a frame's substeps: keeps the state to roll back to and clears the
 // divergence flags.
 template <class Ex>
 void pd_begin(Ex& ex, ClothState& st, StepScratch& w) {
-    w.ensure(ex.memory(), st.vertex_count, st.face_count, st.con.hinge_terms);
+    pd_prepare(ex, st, w);
     w.x_frame.copy_from(st.x, st.vertex_count);
     w.v_frame.copy_from(st.v, st.vertex_count);
     w.bad.set_zero();
+}
+
+// A frame of a batch of cloths (backends/step_cloths.h): its substeps' view,
+// and where pd_begin would keep x and v. The team that runs the frame makes
+// pd_begin's copies itself (keep_vertex), so that a batch costs no copy or
+// clear of its own per cloth.
+struct BatchedFrame {
+    SubstepView q;
+    vec3 *x_keep, *v_keep;
+    uint32_t substeps;
+};
+
+inline BatchedFrame batched_frame(ClothState& st, StepScratch& w, const SolverParams& p, float dt, uint32_t substeps,
+                                  Colliders col, const Tethers* tethers) {
+    return BatchedFrame{substep_view(st, w, p, dt, col, tethers), w.x_frame.data(), w.v_frame.data(), substeps};
+}
+
+// Vertex i's part of pd_begin, before any phase of the frame.
+TC_HD TC_INLINE void keep_vertex(const BatchedFrame& b, uint32_t i) {
+    b.x_keep[i] = b.q.x[i];
+    b.v_keep[i] = b.q.v[i];
+    b.q.bad[i] = 0;
 }
 
 // After a frame's substeps: whether any vertex was flagged (the caller puts
