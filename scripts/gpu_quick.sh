@@ -67,11 +67,12 @@ run() {  # name seconds command...
 }
 TC_TEST_BACKEND=cuda run capi ${CAPI_LIMIT:-150} "$BUILD/tests/capi/capi_tests"
 TC_TEST_BACKEND=cuda run interop 60 "$BUILD/tests/interop/interop_tests"
-# REMESH_FILTER, NATIVE_FILTER: gtest filters for a shorter run
+# REMESH_FILTER, NATIVE_FILTER: gtest filters for a shorter run; BENCH_EXTRA:
+# more bench arguments (--only 16,many)
 TC_TEST_BACKEND=cuda run remesh ${REMESH_LIMIT:-240} "$BUILD/tests/remesh/remesh_tests" --gtest_filter="${REMESH_FILTER:-*}"
 TC_TEST_BACKEND=cuda run native ${NATIVE_LIMIT:-150} "$BUILD/tests/native/native_tests" --gtest_filter="${NATIVE_FILTER:-*}"
 run bench ${BENCH_LIMIT:-200} "$BUILD/bench/tearcloth_bench" --backend cuda --reps 2 --frames 40 \
-  --sweep-max ${SWEEP_MAX:-1000000} --scenes "$SCENES" --json "$OUT/bench_cuda.json"
+  --sweep-max ${SWEEP_MAX:-1000000} --scenes "$SCENES" --json "$OUT/bench_cuda.json" ${BENCH_EXTRA:-}
 # BASELINE_DIR: an older tree (git archive of a commit) whose bench runs
 # beside this one's, same card, same arguments: bench_base.json
 if [ -n "${BASELINE_DIR:-}" ] && [[ "$STEPS" == *" baseline "* ]]; then
