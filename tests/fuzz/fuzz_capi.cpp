@@ -134,6 +134,13 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     d.max_faces = 4096;
     tc_cloth* c = nullptr;
     if (tc_cloth_create_grid(ctx, &d, &g, &c) != TC_OK) violation("a default grid was refused");
+    for (int k = 0; k < 3; ++k) {  // company for tc_context_step, enough for a batch on one thread
+        tc_grid_desc small;
+        tc_grid_desc_default(&small);
+        small.res_u = small.res_v = 3;
+        tc_cloth* other = nullptr;
+        if (tc_cloth_create_grid(ctx, nullptr, &small, &other) != TC_OK) violation("a small grid was refused");
+    }
     for (int call = 0; call < 64 && !in.done(); ++call) {
         const State before = read_state(c);
         const uint8_t op = in.u8() % 14;
@@ -248,6 +255,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 } else if (s != TC_ERROR_CAPACITY_TOO_SMALL || n <= cap) {
                     violation("read_new_pieces failed with room enough");
                 }
+                break;
+            }
+            case 12: {  // every cloth of the context: the same rules as a step of its own
+                s = tc_context_step(ctx, in.f32(0.05f));
+                tc_status last = TC_ERROR_INTERNAL;
+                if (tc_cloth_last_step_status(c, &last) != TC_OK) violation("last_step_status failed");
+                if (s == TC_OK && last != TC_OK) violation("a context step that passed left a failed status");
+                if (s != TC_OK && s != TC_ERROR_INVALID_ARGUMENT && s != TC_ERROR_NON_FINITE && last != s)
+                    violation("a context step's failure is not its one cloth's status");
                 break;
             }
             default: s = tc_cloth_step(c, in.f32(0.05f)); break;
