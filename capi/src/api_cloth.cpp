@@ -99,7 +99,10 @@ TC_API tc_status tc_cloth_create_mesh(tc_context* ctx, const tc_cloth_desc* desc
 TC_API void tc_cloth_destroy(tc_cloth* cloth) {
     std::unique_ptr<ClothObj> obj = remove_cloth(cloth);
     if (!obj) return;
-    if (ContextObj* c = find_context(obj->ctx)) c->cloths.erase(std::find(c->cloths.begin(), c->cloths.end(), cloth));
+    if (ContextObj* c = find_context(obj->ctx)) {
+        const auto it = std::find(c->cloths.begin(), c->cloths.end(), cloth);
+        if (it != c->cloths.end()) c->cloths.erase(it);
+    }
 }
 
 TC_API tc_status tc_cloth_set_desc(tc_cloth* cloth, const tc_cloth_desc* desc) {
@@ -144,6 +147,7 @@ TC_API tc_status tc_context_step(tc_context* ctx, float dt) {
                 impls.push_back(co->impl.get());
             }
         std::vector<tc::StepOutcome> out(impls.size());
+        for (ClothObj* co : cloths) co->last_step = TC_ERROR_INTERNAL;  // until told, so that a throw leaves no stale TC_OK
         impls.front()->activate();
         obj->backend->step_cloths(impls.data(), uint32_t(impls.size()), dt, out.data());
         size_t failed = 0, first = 0;

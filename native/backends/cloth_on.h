@@ -202,10 +202,14 @@ public:
         }
         undo_ = StepUndo{};  // what a melt or a tear replaced goes now, not at the next step
     }
-    // An opened frame whose substeps never ran to the end (the batch's
-    // launch failed): back to the state before it (x and v as they are,
-    // since what the batch kept of them cannot be trusted).
-    void abandon_frame() noexcept { roll_back(undo_); }
+    // An opened frame whose batch failed: back to the state before it. ran:
+    // the batch's frames ran to the end (what failed came after), so x and v
+    // come back from what the batch kept; else they are as they were, and
+    // what the batch kept of them cannot be trusted.
+    void abandon_frame(bool ran) noexcept {
+        undo_.frame_kept = ran;
+        roll_back(undo_);
+    }
     void set_step_seconds(double s) { step_seconds_ = s; }
     // Elements (faces + edges) the solve visits: what sizes a batch's teams.
     uint32_t solve_elements() const { return st_.face_count + st_.topo.edge_count; }

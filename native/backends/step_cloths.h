@@ -44,7 +44,14 @@ constexpr uint32_t kBatchMaxElements = 32768;
 
 template <class Ex>
 void step_cloths_on(Ex& ex, Cloth* const* cloths, uint32_t count, float dt, StepOutcome* out, uint32_t min_batch) {
-    std::vector<uint32_t> small;
+    // every host array first, so that nothing throws once a cloth has stepped
+    std::vector<uint32_t> small, opened;
+    std::vector<BatchedFrame> frames;
+    std::vector<uint32_t> diverged;
+    small.reserve(count);
+    opened.reserve(count);
+    frames.reserve(count);
+    diverged.reserve(count);
     for (uint32_t i = 0; i < count; ++i) {
         auto* c = static_cast<ClothOn<Ex>*>(cloths[i]);
         if (c->face_count() > 0 && c->solve_elements() <= kBatchMaxElements) small.push_back(i);
@@ -57,10 +64,6 @@ void step_cloths_on(Ex& ex, Cloth* const* cloths, uint32_t count, float dt, Step
     if (small.empty()) return;
 
     // before the substeps, each cloth on its own; one that fails is out of the batch
-    std::vector<uint32_t> opened;
-    std::vector<BatchedFrame> frames;
-    opened.reserve(small.size());
-    frames.reserve(small.size());
     for (uint32_t i : small) {
         auto* c = static_cast<ClothOn<Ex>*>(cloths[i]);
         out[i] = outcome_of([&] {
@@ -70,18 +73,20 @@ void step_cloths_on(Ex& ex, Cloth* const* cloths, uint32_t count, float dt, Step
     }
     if (opened.empty()) return;
 
-    std::vector<uint32_t> diverged(opened.size(), 0);
+    diverged.assign(opened.size(), 0);
     double seconds = 0;
+    bool ran = false;  // the frames ran to the end (a failure after it is the timing's)
     const StepOutcome solved = outcome_of([&] {
         ex.stamp(kStepBegin);
         pd_frames(ex, frames.data(), uint32_t(opened.size()), diverged.data());
+        ran = true;
         ex.stamp(kStepEnd);
         seconds = ex.seconds(kStepBegin, kStepEnd);
     });
     for (size_t k = 0; k < opened.size(); ++k) {
         auto* c = static_cast<ClothOn<Ex>*>(cloths[opened[k]]);
         if (solved.status != Status::ok) {
-            c->abandon_frame();
+            c->abandon_frame(ran);
             out[opened[k]] = solved;
             continue;
         }

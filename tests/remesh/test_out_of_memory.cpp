@@ -189,6 +189,80 @@ TEST(OutOfMemory, AStepThatTearsIsAllOrNothing) {
     EXPECT_GT(failures, 20);
 }
 
+// Many cloths stepped at once (Backend::step_cloths), the strip's tearing
+// step among them: wherever memory runs out (the first allocations one by
+// one, then a sample), each cloth whose step reports
+// out_of_memory is as it was, each that reports ok is as its own step leaves
+// it, and the batch that gets through gives every cloth its own step's result.
+TEST(OutOfMemory, ABatchOfClothsIsAllOrNothingForEachCloth) {
+    FaultCleared cleared;
+    auto be = backend_under_test();
+    const Strip strip;
+    int first_tear = -1;
+    {
+        auto c = be->create_cloth(strip.mesh, strip.params(), tc::CutParams{});
+        for (int k = 0; k < 400 && first_tear < 0; ++k) {
+            strip.frame(*c, k);
+            if (c->tears() > 0) first_tear = k;
+        }
+    }
+    ASSERT_GE(first_tear, 0) << "the strip never tore";
+    const tc::HostMesh small = grid_mesh(5, 4, 0.1f, 7);
+    // cloth 2 is the strip about to tear, the others small grids pinned at a corner
+    auto make = [&](size_t i) {
+        if (i == 2) {
+            auto c = be->create_cloth(strip.mesh, strip.params(), tc::CutParams{});
+            for (int k = 0; k < first_tear; ++k) strip.frame(*c, k);
+            strip.pins(*c, first_tear);
+            return c;
+        }
+        auto c = be->create_cloth(small, tc::SolverParams{}, tc::CutParams{});
+        c->pin(0, small.positions[0]);
+        for (int k = 0; k < 2; ++k) c->step(1.0f / 60.0f);
+        return c;
+    };
+    const size_t n = 5;
+    auto make_all = [&] {
+        std::vector<std::unique_ptr<tc::Cloth>> v;
+        for (size_t i = 0; i < n; ++i) v.push_back(make(i));
+        return v;
+    };
+    auto want = make_all();  // each stepped alone, no fault
+    for (auto& c : want) c->step(1.0f / 60.0f);
+    const auto before = make_all();  // what a fresh set is, to compare a refused cloth with
+    int failures = 0;
+    // every allocation of the first 32, then a third further each time (a tearing
+    // step allocates thousands, and each try makes the cloths again)
+    long long last_k = 0;
+    for (long long k = 0;; k = k < 32 ? k + 1 : k + k / 3) {
+        last_k = k;
+        auto c = make_all();
+        std::vector<tc::Cloth*> list;
+        for (auto& p : c) list.push_back(p.get());
+        std::vector<tc::StepOutcome> out(n);
+        tc::set_allocation_fault(k);
+        be->step_cloths(list.data(), uint32_t(n), 1.0f / 60.0f, out.data());
+        tc::set_allocation_fault(-1);
+        bool all_ok = true;
+        for (size_t i = 0; i < n; ++i) {
+            const std::string where = "fault at allocation " + std::to_string(k) + ", cloth " + std::to_string(i);
+            if (out[i].status == tc::Status::ok) {
+                expect_same_state(*c[i], *want[i], where + " (stepped)");
+                continue;
+            }
+            all_ok = false;
+            EXPECT_EQ(out[i].status, tc::Status::out_of_memory) << where << ": " << out[i].message;
+            expect_same_state(*c[i], *before[i], where + " (refused)");
+        }
+        if (all_ok) break;
+        ++failures;
+        if (::testing::Test::HasFailure() || k > 100000) break;
+    }
+    std::printf("%d tries refused somewhere, the last fault at allocation %lld\n", failures, last_k);
+    EXPECT_GT(want[2]->tears(), 0u) << "the strip's step should tear";
+    EXPECT_GT(failures, 32);
+}
+
 TEST(OutOfMemory, AStepThatHeatsShrinksAndMeltsIsAllOrNothing) {
     auto be = backend_under_test();
     tc::SolverParams p;
