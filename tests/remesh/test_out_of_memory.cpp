@@ -109,6 +109,22 @@ struct Strip {
         pins(c, k);
         c.step(1.0f / 60.0f);
     }
+    // The frame of the strip's first tear (-1: none in 400 frames).
+    int first_tear(tc::Backend& be) const {
+        auto c = be.create_cloth(mesh, params(), tc::CutParams{});
+        for (int k = 0; k < 400; ++k) {
+            frame(*c, k);
+            if (c->tears() > 0) return k;
+        }
+        return -1;
+    }
+    // A strip whose next step is that of its first tear.
+    std::unique_ptr<tc::Cloth> about_to_tear(tc::Backend& be, int first) const {
+        auto c = be.create_cloth(mesh, params(), tc::CutParams{});
+        for (int k = 0; k < first; ++k) frame(*c, k);
+        pins(*c, first);
+        return c;
+    }
 };
 
 }  // namespace
@@ -165,21 +181,9 @@ TEST(OutOfMemory, AStepThatTearsIsAllOrNothing) {
     auto be = backend_under_test();
     const Strip strip;
     // the frame of the first tear
-    int first_tear = -1;
-    {
-        auto c = be->create_cloth(strip.mesh, strip.params(), tc::CutParams{});
-        for (int k = 0; k < 400 && first_tear < 0; ++k) {
-            strip.frame(*c, k);
-            if (c->tears() > 0) first_tear = k;
-        }
-    }
+    const int first_tear = strip.first_tear(*be);
     ASSERT_GE(first_tear, 0) << "the strip never tore";
-    auto make = [&] {
-        auto c = be->create_cloth(strip.mesh, strip.params(), tc::CutParams{});
-        for (int k = 0; k < first_tear; ++k) strip.frame(*c, k);
-        strip.pins(*c, first_tear);
-        return c;
-    };
+    auto make = [&] { return strip.about_to_tear(*be, first_tear); };
     uint32_t tears = 0;
     const int failures = sweep_allocation_faults("a step that tears", make, [&](tc::Cloth& c) {
         c.step(1.0f / 60.0f);
@@ -198,24 +202,12 @@ TEST(OutOfMemory, ABatchOfClothsIsAllOrNothingForEachCloth) {
     FaultCleared cleared;
     auto be = backend_under_test();
     const Strip strip;
-    int first_tear = -1;
-    {
-        auto c = be->create_cloth(strip.mesh, strip.params(), tc::CutParams{});
-        for (int k = 0; k < 400 && first_tear < 0; ++k) {
-            strip.frame(*c, k);
-            if (c->tears() > 0) first_tear = k;
-        }
-    }
+    const int first_tear = strip.first_tear(*be);
     ASSERT_GE(first_tear, 0) << "the strip never tore";
     const tc::HostMesh small = grid_mesh(5, 4, 0.1f, 7);
     // cloth 2 is the strip about to tear, the others small grids pinned at a corner
     auto make = [&](size_t i) {
-        if (i == 2) {
-            auto c = be->create_cloth(strip.mesh, strip.params(), tc::CutParams{});
-            for (int k = 0; k < first_tear; ++k) strip.frame(*c, k);
-            strip.pins(*c, first_tear);
-            return c;
-        }
+        if (i == 2) return strip.about_to_tear(*be, first_tear);
         auto c = be->create_cloth(small, tc::SolverParams{}, tc::CutParams{});
         c->pin(0, small.positions[0]);
         for (int k = 0; k < 2; ++k) c->step(1.0f / 60.0f);
