@@ -123,12 +123,9 @@ TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt) {
         TC_REQUIRE_CLOTH(cloth, co);
         if (tc_status s = check_dt(dt, current_function())) return s;
         co->last_step = TC_ERROR_INTERNAL;  // until it ends, so that a throw leaves no stale TC_OK
-        tc_status s = guarded(current_function(), [&]() -> tc_status {
-            co->impl->step(dt);
-            return TC_OK;
-        });
-        co->last_step = s;
-        return s;
+        const tc::Outcome o = tc::outcome_of([&] { co->impl->step(dt); });
+        co->last_step = to_c(o.status);
+        return o.status == tc::Status::ok ? TC_OK : error(to_c(o.status), o.message);
     });
 }
 
@@ -136,7 +133,6 @@ TC_API tc_status tc_context_step(tc_context* ctx, float dt) {
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CONTEXT(ctx, obj);
         if (tc_status s = check_dt(dt, current_function())) return s;
-        if (obj->cloths.empty()) return TC_OK;
         std::vector<ClothObj*> cloths;
         std::vector<tc::Cloth*> impls;
         cloths.reserve(obj->cloths.size());
@@ -146,6 +142,7 @@ TC_API tc_status tc_context_step(tc_context* ctx, float dt) {
                 cloths.push_back(co);
                 impls.push_back(co->impl.get());
             }
+        if (impls.empty()) return TC_OK;
         std::vector<tc::StepOutcome> out(impls.size());
         for (ClothObj* co : cloths) co->last_step = TC_ERROR_INTERNAL;  // until told, so that a throw leaves no stale TC_OK
         impls.front()->activate();

@@ -74,17 +74,9 @@ TC_SAME_STATUS(TC_ERROR_BUDGET, budget);
 template <class F>
 tc_status guarded(const char* function, F&& f) noexcept {
     set_current_function(function);
-    try {
-        return f();
-    } catch (const tc::Error& e) {
-        return error(to_c(e.status()), e.what());
-    } catch (const std::bad_alloc&) {
-        return error(TC_ERROR_OUT_OF_MEMORY, "host memory ran out");
-    } catch (const std::exception& e) {
-        return error(TC_ERROR_INTERNAL, std::string("internal error: ") + e.what());
-    } catch (...) {
-        return error(TC_ERROR_INTERNAL, "internal error: unknown exception");
-    }
+    tc_status result = 0;
+    const tc::Outcome o = tc::outcome_of([&] { result = f(); });
+    return o.status == tc::Status::ok ? result : error(to_c(o.status), o.message);
 }
 
 #define TC_REQUIRE_PTR(p)                                                                        \

@@ -14,7 +14,7 @@
 #include "core/host_mesh.h"
 #include "core/math.h"
 #include "core/params.h"
-#include "core/status.h"
+#include "core/error.h"
 #include "remesh/cut_timings.h"
 #include "remesh/knife.h"
 
@@ -136,10 +136,7 @@ enum class BackendKind { cpu, cuda };
 
 // How one cloth's step of a batch ended (Backend::step_cloths): Status::ok,
 // or the error its step() would have thrown, the cloth left as it was.
-struct StepOutcome {
-    Status status = Status::ok;
-    std::string message;
-};
+using StepOutcome = Outcome;
 
 // Counters of a backend, for the benchmark.
 struct BackendStats {

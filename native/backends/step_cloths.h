@@ -15,28 +15,11 @@
 // Out: out[i], how cloths[i]'s step ended.
 #pragma once
 
-#include <new>
 #include <vector>
 
 #include "backends/cloth_on.h"
 
 namespace tc {
-
-template <class F>
-StepOutcome outcome_of(F&& f) noexcept {
-    try {
-        f();
-        return StepOutcome{};
-    } catch (const Error& e) {
-        return StepOutcome{e.status(), e.what()};
-    } catch (const std::bad_alloc&) {
-        return StepOutcome{Status::out_of_memory, "host memory ran out"};
-    } catch (const std::exception& e) {
-        return StepOutcome{Status::internal, std::string("internal error: ") + e.what()};
-    } catch (...) {
-        return StepOutcome{Status::internal, "internal error: unknown exception"};
-    }
-}
 
 // The most elements (faces + edges) of a cloth whose frame one team runs:
 // past it a cloth fills the device (or the pool) on its own and steps alone.
