@@ -1,4 +1,4 @@
-// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.8)
+// TearCloth.Native.cs - the tearcloth C API (capi/include/tearcloth.h, 1.9)
 // as P/Invoke declarations and blittable structs, one to one with the header.
 //
 // Everything here is blittable: handles are IntPtr, buffers are raw
@@ -406,6 +406,10 @@ namespace TearCloth
         /// <summary>Since 1.8.</summary>
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
         public static extern Status tc_context_step(IntPtr ctx, float dt);
+
+        /// <summary>Since 1.9.</summary>
+        [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]
+        public static extern Status tc_context_step_cloths(IntPtr ctx, IntPtr* cloths, uint count, float dt);
 
         /// <summary>Since 1.8.</summary>
         [DllImport(Library, CallingConvention = CallingConvention.Cdecl, ExactSpelling = true)]

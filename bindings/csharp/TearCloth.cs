@@ -291,6 +291,54 @@ namespace TearCloth
             using (var l = Acquire()) Check.Ok(Native.tc_context_step(l.Raw, dt));
         }
 
+        // Step(dt, cloths)'s scratch, grown only when a longer list comes, so
+        // that a frame allocates nothing.
+        private IntPtr[] _listedRaw = new IntPtr[0];
+        private SafeHandle[] _listedHeld = new SafeHandle[0];
+
+        /// <summary>Steps only the cloths listed (each a cloth of this context, once),
+        /// together, as <see cref="Step(float)"/> steps all of them; the context's
+        /// other cloths stay as they are (paused, hidden or asleep). A bad list
+        /// (a disposed cloth, one of another context, one listed twice) steps none.
+        /// A cloth that fails is left as it was and the others step; the first
+        /// failure is thrown.</summary>
+        public void Step(float dt, ReadOnlySpan<Cloth> cloths)
+        {
+            using (var l = Acquire())
+            {
+                int n = cloths.Length;
+                if (_listedRaw.Length < n)
+                {
+                    _listedRaw = new IntPtr[n];
+                    _listedHeld = new SafeHandle[n];
+                }
+                int held = 0;
+                try
+                {
+                    for (int i = 0; i < n; ++i)
+                    {
+                        Cloth c = cloths[i];
+                        if (c == null) throw new ArgumentNullException(nameof(cloths), "cloths[" + i + "] is null");
+                        SafeHandle h = c.Handle;
+                        if (h.IsClosed) throw new ObjectDisposedException(nameof(Cloth), "cloths[" + i + "] is disposed");
+                        bool added = false;
+                        h.DangerousAddRef(ref added);
+                        if (added) _listedHeld[held++] = h;
+                        _listedRaw[i] = h.DangerousGetHandle();
+                    }
+                    fixed (IntPtr* p = _listedRaw) Check.Ok(Native.tc_context_step_cloths(l.Raw, p, (uint)n, dt));
+                }
+                finally
+                {
+                    for (int i = 0; i < held; ++i)
+                    {
+                        _listedHeld[i].DangerousRelease();
+                        _listedHeld[i] = null;
+                    }
+                }
+            }
+        }
+
         /// <summary>Destroys the context and every cloth made from it; those Cloth
         /// objects then throw ObjectDisposedException.</summary>
         public void Dispose()
@@ -474,7 +522,8 @@ namespace TearCloth
             using (var l = Acquire()) Check.Ok(Native.tc_cloth_step(l.Raw, dt));
         }
 
-        /// <summary>How the last step (<see cref="Step"/> or <see cref="Context.Step"/>) ended.</summary>
+        /// <summary>How the last step (<see cref="Step"/> or <see cref="Context.Step(float)"/> or
+        /// <see cref="Context.Step(float, ReadOnlySpan{Cloth})"/>) ended.</summary>
         public Status LastStepStatus
         {
             get

@@ -96,8 +96,9 @@ public:
         }
     }
 
-    // tc_context_step: every cloth of the context, the GIL released.
-    void step(double dt) {
+    // tc_context_step (listed: null) or tc_context_step_cloths (the listed
+    // cloths only), the GIL released.
+    void step(double dt, const std::vector<tc_cloth*>* listed) {
         const float dt_f32 = static_cast<float>(dt);
         tc_status status = TC_OK;
         bool closed = false;
@@ -106,8 +107,10 @@ public:
             std::lock_guard<std::mutex> lock(mu_);
             if (!h_)
                 closed = true;
-            else
+            else if (!listed)
                 status = tc_context_step(h_, dt_f32);
+            else
+                status = tc_context_step_cloths(h_, listed->data(), static_cast<uint32_t>(listed->size()), dt_f32);
         }
         if (closed) throw_closed("context");
         check(status);

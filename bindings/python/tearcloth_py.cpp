@@ -146,10 +146,19 @@ void bind_context(py::module_& m) {
         .def_property_readonly("device_name", &Context::device_name)
         .def_property_readonly("closed", &Context::closed)
         .def("close", &Context::close)
-        .def("step", &Context::step, py::arg("dt"),
-             "Steps every cloth of the context by dt seconds (tc_context_step), each as Cloth.step would. "
-             "A cloth that fails is left as it was and the others step; the first failure is raised "
-             "(see Cloth.last_step_status).")
+        .def(
+            "step",
+            [](Context& self, double dt, const py::object& cloths) {
+                if (cloths.is_none()) return self.step(dt, nullptr);
+                std::vector<tc_cloth*> listed;
+                for (const py::handle& item : cloths) listed.push_back(item.cast<Cloth&>().handle());
+                self.step(dt, &listed);
+            },
+            py::arg("dt"), py::arg("cloths") = py::none(),
+            "Steps every cloth of the context by dt seconds (tc_context_step), or only the cloths listed "
+            "(an iterable of this context's Cloth objects, each once: tc_context_step_cloths), each as "
+            "Cloth.step would. A cloth that fails is left as it was and the others step; the first "
+            "failure is raised (see Cloth.last_step_status).")
         .def("__enter__", [](py::object self) { return self; })
         .def("__exit__", [](Context& self, py::args) { self.close(); })
         .def(

@@ -54,7 +54,7 @@ extern "C" {
 #endif
 
 #define TC_VERSION_MAJOR 1
-#define TC_VERSION_MINOR 8
+#define TC_VERSION_MINOR 9
 #define TC_VERSION_PATCH 0
 
 /* ------------------------------------------------------------------ status */
@@ -292,7 +292,17 @@ TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt);
  * tc_cloth_last_step_status tells each cloth's. A context without cloths
  * does nothing. Since 1.8. */
 TC_API tc_status tc_context_step(tc_context* ctx, float dt);
-/* How the cloth's last step ended (tc_cloth_step or tc_context_step):
+/* Steps the count cloths listed, each a cloth of ctx at most once, as
+ * tc_context_step steps all of them (together, each to the bits of its own
+ * tc_cloth_step), and leaves the context's other cloths untouched: for hosts
+ * that pause, hide or put to sleep some of their cloths. The failures are
+ * told as by tc_context_step, the first in the list's order. The list is
+ * checked before anything steps: a handle that is not live or not of ctx
+ * (TC_ERROR_INVALID_HANDLE), or listed twice (TC_ERROR_INVALID_ARGUMENT),
+ * steps none. cloths may be NULL when count is 0 (nothing steps). Since 1.9. */
+TC_API tc_status tc_context_step_cloths(tc_context* ctx, tc_cloth* const* cloths, uint32_t count, float dt);
+/* How the cloth's last step ended (tc_cloth_step, tc_context_step or
+ * tc_context_step_cloths):
  * TC_OK, also before any step. Since 1.8. */
 TC_API tc_status tc_cloth_last_step_status(const tc_cloth* cloth, tc_status* out_status);
 

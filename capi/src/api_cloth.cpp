@@ -129,34 +129,75 @@ TC_API tc_status tc_cloth_step(tc_cloth* cloth, float dt) {
     });
 }
 
+namespace {
+
+// Steps the listed cloths of one context together (Backend::step_cloths) and
+// records each one's outcome; `order` names the order failures are counted
+// in, for the message.
+tc_status step_together(ContextObj* obj, const std::vector<ClothObj*>& cloths, float dt, const char* order) {
+    if (cloths.empty()) return TC_OK;
+    std::vector<tc::Cloth*> impls;
+    impls.reserve(cloths.size());
+    for (ClothObj* co : cloths) impls.push_back(co->impl.get());
+    std::vector<tc::StepOutcome> out(impls.size());
+    for (ClothObj* co : cloths) co->last_step = TC_ERROR_INTERNAL;  // until told, so that a throw leaves no stale TC_OK
+    impls.front()->activate();
+    obj->backend->step_cloths(impls.data(), uint32_t(impls.size()), dt, out.data());
+    size_t failed = 0, first = 0;
+    for (size_t i = 0; i < out.size(); ++i) {
+        cloths[i]->last_step = to_c(out[i].status);
+        if (out[i].status != tc::Status::ok && failed++ == 0) first = i;
+    }
+    if (failed == 0) return TC_OK;
+    return error(to_c(out[first].status),
+                 std::string(current_function()) + ": " + std::to_string(failed) + " of " +
+                     std::to_string(out.size()) +
+                     " cloths did not step (each is as it was before the call; the others stepped); the first, cloth " +
+                     std::to_string(first) + " " + order + ": " + out[first].message);
+}
+
+}  // namespace
+
 TC_API tc_status tc_context_step(tc_context* ctx, float dt) {
     return guarded(__func__, [&]() -> tc_status {
         TC_REQUIRE_CONTEXT(ctx, obj);
         if (tc_status s = check_dt(dt, current_function())) return s;
         std::vector<ClothObj*> cloths;
-        std::vector<tc::Cloth*> impls;
         cloths.reserve(obj->cloths.size());
-        impls.reserve(obj->cloths.size());
         for (tc_cloth* h : obj->cloths)
-            if (ClothObj* co = find_cloth(h)) {
-                cloths.push_back(co);
-                impls.push_back(co->impl.get());
-            }
-        if (impls.empty()) return TC_OK;
-        std::vector<tc::StepOutcome> out(impls.size());
-        for (ClothObj* co : cloths) co->last_step = TC_ERROR_INTERNAL;  // until told, so that a throw leaves no stale TC_OK
-        impls.front()->activate();
-        obj->backend->step_cloths(impls.data(), uint32_t(impls.size()), dt, out.data());
-        size_t failed = 0, first = 0;
-        for (size_t i = 0; i < out.size(); ++i) {
-            cloths[i]->last_step = to_c(out[i].status);
-            if (out[i].status != tc::Status::ok && failed++ == 0) first = i;
+            if (ClothObj* co = find_cloth(h)) cloths.push_back(co);
+        return step_together(obj, cloths, dt, "in creation order");
+    });
+}
+
+TC_API tc_status tc_context_step_cloths(tc_context* ctx, tc_cloth* const* cloths, uint32_t count, float dt) {
+    return guarded(__func__, [&]() -> tc_status {
+        TC_REQUIRE_CONTEXT(ctx, obj);
+        if (count > 0) TC_REQUIRE_PTR(cloths);
+        if (tc_status s = check_dt(dt, current_function())) return s;
+        const std::string fn = current_function();
+        std::vector<ClothObj*> listed(count);
+        for (uint32_t i = 0; i < count; ++i) {
+            ClothObj* co = cloths[i] ? find_cloth(cloths[i]) : nullptr;
+            if (!co)
+                return error(cloths[i] ? TC_ERROR_INVALID_HANDLE : TC_ERROR_NULL_POINTER,
+                             fn + ": cloths[" + std::to_string(i) + "] is " +
+                                 (cloths[i] ? "not live (destroyed or never made)" : "NULL") + "; nothing stepped");
+            if (co->ctx != ctx)
+                return error(TC_ERROR_INVALID_HANDLE,
+                             fn + ": cloths[" + std::to_string(i) + "] is a cloth of another context; nothing stepped");
+            listed[i] = co;
         }
-        if (failed == 0) return TC_OK;
-        return error(to_c(out[first].status),
-                     "tc_context_step: " + std::to_string(failed) + " of " + std::to_string(out.size()) +
-                         " cloths did not step (each is as it was before the call; the others stepped); "
-                         "the first, cloth " + std::to_string(first) + " in creation order: " + out[first].message);
+        // a cloth listed twice would step twice in one batch: refused
+        std::vector<std::pair<ClothObj*, uint32_t>> sorted(count);
+        for (uint32_t i = 0; i < count; ++i) sorted[i] = {listed[i], i};
+        std::sort(sorted.begin(), sorted.end());
+        for (uint32_t i = 1; i < count; ++i)
+            if (sorted[i].first == sorted[i - 1].first)
+                return error(TC_ERROR_INVALID_ARGUMENT, fn + ": cloths[" + std::to_string(sorted[i - 1].second) +
+                                                            "] and cloths[" + std::to_string(sorted[i].second) +
+                                                            "] are the same cloth; nothing stepped");
+        return step_together(obj, listed, dt, "in the list");
     });
 }
 

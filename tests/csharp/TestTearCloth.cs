@@ -709,6 +709,55 @@ static unsafe class TestTearCloth
                 Check(Positions(a[0])[3] != calmBefore, "the others stepped");
             }
             ThrowsStatus(Status.InvalidArgument, "dt", () => together.Step(0), "Context.Step dt 0");
+
+            // Step(dt, cloths): a few each frame, the rest untouched. The
+            // diverging call above stepped every cloth of a once: b catches up.
+            foreach (Cloth c in b) c.Step(Dt);
+            bool listedSame = true, restKept = true;
+            var list = new Cloth[3];
+            for (int f = 0; f < 10; ++f)
+            {
+                int n = 0;
+                for (int k = 0; k < a.Count && n < list.Length; ++k)
+                    if ((k + f) % 2 == 0) list[n++] = a[k];
+                var before = new List<Vector3[]>();
+                foreach (Cloth c in a) before.Add(Positions(c));
+                together.Step(Dt, new ReadOnlySpan<Cloth>(list, 0, n));
+                for (int k = 0; k < a.Count; ++k)
+                {
+                    bool listed = Array.IndexOf(list, a[k], 0, n) >= 0;
+                    if (listed) b[k].Step(Dt);
+                    Vector3[] pa = Positions(a[k]), pb = Positions(b[k]);
+                    for (int i = 0; i < pa.Length; ++i)
+                    {
+                        listedSame &= pa[i] == pb[i];
+                        if (!listed) restKept &= pa[i] == before[k][i];
+                    }
+                }
+            }
+            Check(listedSame, "Context.Step(dt, cloths) steps the listed cloths as their own Step does, to the bit");
+            Check(restKept, "Context.Step(dt, cloths) leaves the cloths not listed as they were");
+            Vector3 heldAt = Positions(a[1])[3];
+            ThrowsStatus(Status.InvalidArgument, "the same cloth",
+                         () => together.Step(Dt, new[] { a[1], a[2], a[1] }), "a cloth listed twice");
+            using (var other = NewContext())
+            using (var stranger = Cloth.CreateGrid(other, Floor(3, 1.0f)))
+                ThrowsStatus(Status.InvalidHandle, "another context",
+                             () => together.Step(Dt, new[] { a[1], stranger }), "a cloth of another context");
+            Check(Positions(a[1])[3] == heldAt, "a refused list steps none of its cloths");
+            Cloth gone = Cloth.CreateGrid(together, Floor(3, 1.0f));
+            gone.Dispose();
+            try
+            {
+                together.Step(Dt, new[] { a[1], gone });
+                Check(false, "a disposed cloth in the list throws");
+            }
+            catch (ObjectDisposedException)
+            {
+                Check(Positions(a[1])[3] == heldAt, "a disposed cloth in the list: nothing stepped");
+            }
+            together.Step(Dt, ReadOnlySpan<Cloth>.Empty);
+            Check(Positions(a[1])[3] == heldAt, "an empty list steps nothing");
             foreach (Cloth c in a) c.Dispose();
             foreach (Cloth c in b) c.Dispose();
         }

@@ -134,11 +134,11 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     d.max_faces = 4096;
     tc_cloth* c = nullptr;
     if (tc_cloth_create_grid(ctx, &d, &g, &c) != TC_OK) violation("a default grid was refused");
-    for (int k = 0; k < 3; ++k) {  // company for tc_context_step, enough for a batch on one thread
+    tc_cloth* company[3] = {};  // for tc_context_step, enough for a batch on one thread
+    for (tc_cloth*& other : company) {
         tc_grid_desc small;
         tc_grid_desc_default(&small);
         small.res_u = small.res_v = 3;
-        tc_cloth* other = nullptr;
         if (tc_cloth_create_grid(ctx, nullptr, &small, &other) != TC_OK) violation("a small grid was refused");
     }
     for (int call = 0; call < 64 && !in.done(); ++call) {
@@ -258,11 +258,22 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 break;
             }
             case 12: {  // every cloth of the context: the same rules as a step of its own
-                s = tc_context_step(ctx, in.f32(0.05f));
+                // every cloth, or a list: the cloth with some company in any
+                // order, or a bad list (the cloth twice, a NULL) that steps none
+                const uint8_t how = in.u8();
+                tc_cloth* list[5] = {c, company[0], company[1], company[2], nullptr};
+                const uint32_t n = 1 + how / 4 % 4;
+                std::swap(list[0], list[how / 16 % n]);
+                if (how % 4 >= 2) list[n] = how % 4 == 2 ? c : nullptr;
+                const float dt = in.f32(0.05f);
+                s = how % 4 == 0 ? tc_context_step(ctx, dt) : tc_context_step_cloths(ctx, list, n + (how % 4 >= 2), dt);
+                if (how % 4 == 2 && s != TC_ERROR_INVALID_ARGUMENT) violation("a list with a cloth twice was not refused");
+                if (how % 4 == 3 && s != TC_ERROR_NULL_POINTER) violation("a list with a NULL was not refused");
                 tc_status last = TC_ERROR_INTERNAL;
                 if (tc_cloth_last_step_status(c, &last) != TC_OK) violation("last_step_status failed");
                 if (s == TC_OK && last != TC_OK) violation("a context step that passed left a failed status");
-                if (s != TC_OK && s != TC_ERROR_INVALID_ARGUMENT && s != TC_ERROR_NON_FINITE && last != s)
+                if (s != TC_OK && s != TC_ERROR_INVALID_ARGUMENT && s != TC_ERROR_NON_FINITE &&
+                    s != TC_ERROR_NULL_POINTER && last != s)
                     violation("a context step's failure is not its one cloth's status");
                 break;
             }

@@ -19,7 +19,7 @@ def test_version_is_the_headers():
     v = tc.version()
     assert isinstance(v, tuple) and len(v) == 3
     assert all(isinstance(p, int) and p >= 0 for p in v)
-    assert v == tc.HEADER_VERSION == (1, 8, 0)
+    assert v == tc.HEADER_VERSION == (1, 9, 0)
 
 
 def test_constants_match_the_header():

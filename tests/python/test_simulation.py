@@ -354,3 +354,35 @@ def test_context_step_names_a_diverged_cloth_and_steps_the_others(ctx):
     for c, x in zip(calm, x_calm):
         assert c.last_step_status == 0
         assert np.abs(c.positions - x).max() > 1e-5
+
+
+def test_context_step_of_listed_cloths_leaves_the_others(make_ctx):
+    """Context.step(dt, cloths) (tc_context_step_cloths): a few of the
+    context's cloths step each frame, bit-equal to their own steps in a
+    second context; the rest stay exactly where they were."""
+    together, apart = make_ctx(), make_ctx()
+    pairs = [tuple(_hang(c, res=5 + 2 * k)[0] for c in (together, apart)) for k in range(5)]
+    for f in range(16):
+        if f == 4:
+            for cloth in pairs[2]:
+                cloth.cut_rest([(-0.1, 0.45, 0.0), (1.1, 0.5, 0.0)], (0.0, 0.0, 0.2))
+        listed = [k for k in range(len(pairs)) if (k + f) % 3 != 0]
+        before = [a.positions for a, _ in pairs]
+        together.step(DT, [pairs[k][0] for k in reversed(listed)])
+        for k in listed:
+            pairs[k][1].step(DT)
+        for k, (a, b) in enumerate(pairs):
+            np.testing.assert_array_equal(a.indices, b.indices)
+            np.testing.assert_array_equal(a.positions, b.positions)
+            if k not in listed:
+                np.testing.assert_array_equal(a.positions, before[k])
+    assert pairs[2][0].piece_count() == 2
+    other = make_ctx()
+    stranger = other.create_grid(res_u=3, res_v=3)
+    with pytest.raises(tearcloth.Error) as e:
+        together.step(DT, [pairs[0][0], stranger])
+    assert e.value.status == tearcloth.ERROR_INVALID_HANDLE
+    with pytest.raises(tearcloth.Error) as e:
+        together.step(DT, [pairs[0][0], pairs[1][0], pairs[0][0]])
+    assert e.value.status == tearcloth.ERROR_INVALID_ARGUMENT
+    np.testing.assert_array_equal(pairs[0][0].positions, pairs[0][1].positions)  # nothing stepped

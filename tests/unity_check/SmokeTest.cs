@@ -1,8 +1,8 @@
 // SmokeTest.cs - runs TearClothBehaviour and DragCutSample over the stubs in
 // UnityEngineStubs.cs against the real native library: what the Mesh receives
 // (counts, winding side, uvs, pins), world and screen cuts carried into the
-// GameObject's local space, one child per piece, disposal, and no allocation
-// per frame. Run by check.sh when libtearcloth is found.
+// GameObject's local space, one child per piece, disposal, no allocation
+// per frame, and a TearClothWorld stepping several behaviours in one call. Run by check.sh when libtearcloth is found.
 using System;
 using System.Collections.Generic;
 using System.Reflection;
@@ -82,6 +82,7 @@ internal static class SmokeTest
         MeshSource();
         NoAllocationPerFrame();
         DragSample();
+        SharedWorld();
 
         Console.WriteLine(_failures == 0 ? "smoke test passed" : _failures + " check(s) failed");
         return _failures == 0 ? 0 : 1;
@@ -334,5 +335,96 @@ internal static class SmokeTest
         Object.Destroy(b.gameObject);
         Object.Destroy(go);
         Object.Destroy(camera.gameObject);
+    }
+
+    private static TearClothBehaviour MakeMember(string name, int res, TearClothWorld world)
+    {
+        var go = new GameObject(name);
+        go.transform.localPosition = new Vector3(0, 1, 0);
+        go.SetActive(false);
+        var b = go.AddComponent<TearClothBehaviour>();
+        b.Backend = _backend;
+        b.ResolutionU = res;
+        b.ResolutionV = res - 2;
+        b.World = world;
+        go.SetActive(true);
+        return b;
+    }
+
+    private static bool SameVertices(TearClothBehaviour a, TearClothBehaviour b)
+    {
+        Vector3[] va = a.GetComponent<MeshFilter>().sharedMesh.vertices, vb = b.GetComponent<MeshFilter>().sharedMesh.vertices;
+        if (va.Length != vb.Length) return false;
+        for (int i = 0; i < va.Length; ++i)
+            if (!va[i].Equals(vb[i])) return false;
+        return true;
+    }
+
+    // Three behaviours in one world against the same three stepping alone:
+    // the same vertices to the bit; a disabled member sits still; a member
+    // whose step fails is stopped and the others go on; the world gone, its
+    // members let go of their cloths.
+    private static void SharedWorld()
+    {
+        var wgo = new GameObject("world");
+        wgo.SetActive(false);
+        var world = wgo.AddComponent<TearClothWorld>();
+        world.Backend = _backend;
+        wgo.SetActive(true);
+        var members = new List<TearClothBehaviour>();
+        var alone = new List<TearClothBehaviour>();
+        for (int k = 0; k < 3; ++k)
+        {
+            members.Add(MakeMember("member " + k, 6 + 2 * k, world));
+            alone.Add(MakeMember("alone " + k, 6 + 2 * k, null));
+        }
+        Expect(world.MemberCount == 3 && members[0].Context == members[2].Context && members[0].Context == world.Context,
+               "world: three members share its context");
+        Expect(alone[0].Context != world.Context, "world: a behaviour without one has its own context");
+        Action frame = () =>
+        {
+            world.SendMessage("FixedUpdate");
+            foreach (TearClothBehaviour b in members) { b.SendMessage("FixedUpdate"); b.SendMessage("LateUpdate"); }
+            foreach (TearClothBehaviour b in alone)
+                if (b.enabled) { b.SendMessage("FixedUpdate"); b.SendMessage("LateUpdate"); }
+        };
+        for (int f = 0; f < 20; ++f) frame();
+        bool same = true;
+        for (int k = 0; k < 3; ++k) same &= SameVertices(members[k], alone[k]);
+        Expect(same, "world: 20 frames stepped together give each cloth the vertices of its own steps, to the bit");
+
+        members[1].enabled = false;
+        alone[1].enabled = false;
+        Vector3[] held = members[1].GetComponent<MeshFilter>().sharedMesh.vertices;
+        for (int f = 0; f < 5; ++f) frame();
+        members[1].SendMessage("LateUpdate");
+        Vector3[] still = members[1].GetComponent<MeshFilter>().sharedMesh.vertices;
+        bool kept = held.Length == still.Length;
+        for (int i = 0; kept && i < held.Length; ++i) kept &= held[i].Equals(still[i]);
+        Expect(kept, "world: a disabled member is not stepped");
+        Expect(SameVertices(members[0], alone[0]) && SameVertices(members[2], alone[2]),
+               "world: the enabled members still match their twins");
+        members[1].enabled = true;
+        alone[1].enabled = true;
+
+        ClothDesc wild = members[2].Cloth.Desc;
+        wild.MaxSpeed = 0.01f;  // the next step passes it: diverged, put back
+        members[2].Cloth.Desc = wild;
+        members[2].Cloth.Pull(members[2].Cloth.VertexCount - 1, new System.Numerics.Vector3(0f, 0f, 20f));  // at rest: push a free corner
+        Vector3[] beforeFail = members[0].GetComponent<MeshFilter>().sharedMesh.vertices;
+        frame();
+        Expect(!members[2].enabled && members[0].enabled && members[1].enabled,
+               "world: the member whose step failed is stopped, the others not");
+        Expect(members[2].Cloth.LastStepStatus == Status.Diverged, "world: its cloth says why");
+        Expect(!members[0].GetComponent<MeshFilter>().sharedMesh.vertices[20].Equals(beforeFail[20]),
+               "world: the others stepped in that frame");
+
+        Object.Destroy(members[0].gameObject);
+        Expect(world.MemberCount == 2, "world: a destroyed member leaves it");
+        Object.Destroy(wgo);
+        Expect(members[1].Cloth == null && !members[1].enabled, "world: destroyed, its members let go of their cloths");
+        Object.Destroy(members[1].gameObject);
+        Object.Destroy(members[2].gameObject);
+        foreach (TearClothBehaviour b in alone) Object.Destroy(b.gameObject);
     }
 }

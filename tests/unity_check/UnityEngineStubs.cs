@@ -288,6 +288,8 @@ namespace UnityEngine
         private bool m_Enabled = true;
 
         public bool enabled { get { return m_Enabled; } set { m_Enabled = value; } }
+        // Unity's also asks the parents; the smoke test never nests inactive ones.
+        public bool isActiveAndEnabled { get { return m_Enabled && gameObject.activeSelf; } }
     }
 
     public class MonoBehaviour : Behaviour

@@ -44,6 +44,11 @@ namespace TearCloth
         [SerializeField, Min(0), Tooltip("CPU backend worker threads; 0 = all hardware threads.")]
         private int cpuThreads = 0;
 
+        [SerializeField, Tooltip("Optional: a TearClothWorld whose shared context holds this cloth and " +
+                                 "steps it with the world's other cloths in one call (its Backend is used " +
+                                 "instead of the two settings above). Empty: a context of this cloth's own.")]
+        private TearClothWorld world;
+
         [Header("Shape")]
         [SerializeField]
         private ClothSource source = ClothSource.Grid;
@@ -80,6 +85,8 @@ namespace TearCloth
         private bool spawnPieces = false;
 
         private Context _context;
+        private bool _ownsContext;       // false: the world's
+        private TearClothWorld _joined;  // the world that steps this cloth, if any
         private Cloth _cloth;
         private MeshFilter _filter;
         private MeshRenderer _renderer;
@@ -134,6 +141,8 @@ namespace TearCloth
 
         public Backend Backend { get { return backend; } set { backend = value; } }
         public int CpuThreads { get { return cpuThreads; } set { cpuThreads = value; } }
+        /// <summary>Takes effect at creation (Awake or Rebuild).</summary>
+        public TearClothWorld World { get { return world; } set { world = value; } }
         public ClothSource Source { get { return source; } set { source = value; } }
         public int ResolutionU { get { return resolutionU; } set { resolutionU = value; } }
         public int ResolutionV { get { return resolutionV; } set { resolutionV = value; } }
@@ -200,7 +209,8 @@ namespace TearCloth
         {
             try
             {
-                _context = new Context(backend, (uint)Math.Max(0, cpuThreads));
+                _ownsContext = world == null;
+                _context = _ownsContext ? new Context(backend, (uint)Math.Max(0, cpuThreads)) : world.Context;
                 ClothDesc desc = ClothDesc.Default;
                 desc.Gravity = ToNumerics(transform.InverseTransformVector(gravity));
                 desc.TearStrain = tearStrain;
@@ -217,6 +227,11 @@ namespace TearCloth
                 _filter.sharedMesh = _mesh;
                 _topologyCurrent = false;
                 UploadMesh();
+                if (world != null)
+                {
+                    world.Join(this);
+                    _joined = world;
+                }
             }
             catch
             {
@@ -301,9 +316,14 @@ namespace TearCloth
                 _cloth.Dispose();
                 _cloth = null;
             }
+            if (_joined != null)
+            {
+                _joined.Leave(this);
+                _joined = null;
+            }
             if (_context != null)
             {
-                _context.Dispose();
+                if (_ownsContext) _context.Dispose();
                 _context = null;
             }
             foreach (PieceView view in _pieceViews)
@@ -325,20 +345,33 @@ namespace TearCloth
 
         // -------------------------------------------------------- simulation
 
+        // A cloth in a world is stepped by the world's FixedUpdate, with the others.
         private void FixedUpdate()
         {
-            if (_cloth == null) return;
+            if (_cloth == null || _joined != null) return;
             try
             {
                 _cloth.Step(Time.fixedDeltaTime);
             }
             catch (TearClothException e)
             {
-                // Diverged (the cloth was restored) or a lost device: every
-                // later step would fail the same way until something changes.
-                Debug.LogException(e, this);
-                enabled = false;
+                StopAfterFailedStep(e);
             }
+        }
+
+        // Diverged (the cloth was restored) or a lost device: every later step
+        // would fail the same way until something changes.
+        internal void StopAfterFailedStep(TearClothException e)
+        {
+            Debug.LogException(e, this);
+            enabled = false;
+        }
+
+        // The world went first: its context, and with it this cloth, is gone.
+        internal void WorldDestroyed()
+        {
+            Release();
+            enabled = false;
         }
 
         // LateUpdate, so that cuts made in any script's Update show this frame.
