@@ -29,7 +29,8 @@ namespace TearCloth
         Mesh,
     }
 
-    /// <summary>Creates a Context and a Cloth, steps it in FixedUpdate and shows it
+    /// <summary>Creates a Context (or joins its World's) and a Cloth, steps it in
+    /// FixedUpdate (or its World does, with the World's other cloths) and shows it
     /// through the MeshFilter (or one child GameObject per connected piece).
     /// The cloth lives in this GameObject's local space.</summary>
     [AddComponentMenu("TearCloth/TearCloth Cloth")]
@@ -162,8 +163,8 @@ namespace TearCloth
         /// stays the piece it was. For sounds, scores or objects of a host's own.</summary>
         public event Action<int> PieceCameOff;
 
-        /// <summary>The context, for scripts that need the rest of the layer; null
-        /// when creation failed.</summary>
+        /// <summary>The context (its World's, when it has one), for scripts that need
+        /// the rest of the layer; null when creation failed.</summary>
         public Context Context { get { return _context; } }
 
         /// <summary>The cloth (its Desc, pins, pulls, colliders, heat, events); null
