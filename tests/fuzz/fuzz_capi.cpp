@@ -267,8 +267,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
                 if (how % 4 >= 2) list[n] = how % 4 == 2 ? c : nullptr;
                 const float dt = in.f32(0.05f);
                 s = how % 4 == 0 ? tc_context_step(ctx, dt) : tc_context_step_cloths(ctx, list, n + (how % 4 >= 2), dt);
-                if (how % 4 == 2 && s != TC_ERROR_INVALID_ARGUMENT) violation("a list with a cloth twice was not refused");
-                if (how % 4 == 3 && s != TC_ERROR_NULL_POINTER) violation("a list with a NULL was not refused");
+                // (a bad dt may be what refuses it first)
+                const bool dt_refused = s == TC_ERROR_INVALID_ARGUMENT || s == TC_ERROR_NON_FINITE;
+                if (how % 4 == 2 && !dt_refused) violation("a list with a cloth twice was not refused");
+                if (how % 4 == 3 && s != TC_ERROR_NULL_POINTER && !dt_refused) violation("a list with a NULL was not refused");
                 tc_status last = TC_ERROR_INTERNAL;
                 if (tc_cloth_last_step_status(c, &last) != TC_OK) violation("last_step_status failed");
                 if (s == TC_OK && last != TC_OK) violation("a context step that passed left a failed status");
