@@ -487,7 +487,13 @@ int main(int argc, char** argv) {
                 bench.scene19("cloth_2822.obj", "19a heat melt");
                 bench.scene19("cloth_9022.obj", "19b heat melt");
             }
-            if (wanted("many")) bench.many_cloths(b == "cuda" ? opt.many : opt.cpu_many, opt.many_faces);
+            if (wanted("many")) {
+                bench.many_cloths(b == "cuda" ? opt.many : opt.cpu_many, opt.many_faces);
+                // On CUDA a batched cloth is one block of one multiprocessor:
+                // two mid-size curtains show whether that loses to their own
+                // steps across the whole card, where a batch gains least.
+                if (b == "cuda" && opt.many) bench.many_cloths(2, 9000);
+            }
             if (wanted("sweep")) bench.sweep(b == "cuda" ? opt.sweep_max : opt.cpu_sweep_max);
             all[b] = json{{"device", bench.be->device_name()},
                           {"copy_bandwidth_GBps", bench.bandwidth * 1e-9},
