@@ -175,17 +175,16 @@ TC_API tc_status tc_context_step_cloths(tc_context* ctx, tc_cloth* const* cloths
         TC_REQUIRE_CONTEXT(ctx, obj);
         if (count > 0) TC_REQUIRE_PTR(cloths);
         if (tc_status s = check_dt(dt, current_function())) return s;
-        const std::string fn = current_function();
         std::vector<ClothObj*> listed(count);
         for (uint32_t i = 0; i < count; ++i) {
             ClothObj* co = cloths[i] ? find_cloth(cloths[i]) : nullptr;
             if (!co)
                 return error(cloths[i] ? TC_ERROR_INVALID_HANDLE : TC_ERROR_NULL_POINTER,
-                             fn + ": cloths[" + std::to_string(i) + "] is " +
+                             std::string(current_function()) + ": cloths[" + std::to_string(i) + "] is " +
                                  (cloths[i] ? "not live (destroyed or never made)" : "NULL") + "; nothing stepped");
             if (co->ctx != ctx)
                 return error(TC_ERROR_INVALID_HANDLE,
-                             fn + ": cloths[" + std::to_string(i) + "] is a cloth of another context; nothing stepped");
+                             std::string(current_function()) + ": cloths[" + std::to_string(i) + "] is a cloth of another context; nothing stepped");
             listed[i] = co;
         }
         // a cloth listed twice would step twice in one batch: refused
@@ -194,7 +193,7 @@ TC_API tc_status tc_context_step_cloths(tc_context* ctx, tc_cloth* const* cloths
         std::sort(sorted.begin(), sorted.end());
         for (uint32_t i = 1; i < count; ++i)
             if (sorted[i].first == sorted[i - 1].first)
-                return error(TC_ERROR_INVALID_ARGUMENT, fn + ": cloths[" + std::to_string(sorted[i - 1].second) +
+                return error(TC_ERROR_INVALID_ARGUMENT, std::string(current_function()) + ": cloths[" + std::to_string(sorted[i - 1].second) +
                                                             "] and cloths[" + std::to_string(sorted[i].second) +
                                                             "] are the same cloth; nothing stepped");
         return step_together(obj, listed, dt, "in the list");

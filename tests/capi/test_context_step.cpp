@@ -23,6 +23,13 @@ struct Twin {
         in_a.push_back(make_grid(a, res_u, res_v, d));
         in_b.push_back(make_grid(b, res_u, res_v, d));
     }
+    // Pins cloth i's top-left vertex (a grid of res_u quads a row) in both contexts.
+    void pin_top_left(size_t i, uint32_t res_u) {
+        const float corner[3] = {0.0f, 1.0f, 0.0f};  // where the grids' top-left vertex rests
+        const uint32_t top_left = vertex_count(in_a[i]) - res_u - 1;
+        TC_REQUIRE_OK(tc_cloth_pin(in_a[i], top_left, corner));
+        TC_REQUIRE_OK(tc_cloth_pin(in_b[i], top_left, corner));
+    }
     void both(const std::function<void(tc_cloth*)>& f) {
         for (tc_cloth* c : in_a) f(c);
         for (tc_cloth* c : in_b) f(c);
@@ -36,12 +43,7 @@ TEST_CASE("tc_context_step steps every cloth as tc_cloth_step does", "[context_s
     tc_cloth_desc torn = cloth_desc();
     torn.tear_strain = 1.1f;
     for (uint32_t k = 0; k < 6; ++k) t.add(6 + 3 * k, 5 + k, k == 2 ? &torn : nullptr);
-    const float corner[3] = {0.0f, 1.0f, 0.0f};  // the grids' top-left vertex rests here
-    for (size_t i = 0; i < t.in_a.size(); ++i) {
-        const uint32_t top_left = vertex_count(t.in_a[i]) - (6 + 3 * uint32_t(i)) - 1;
-        TC_REQUIRE_OK(tc_cloth_pin(t.in_a[i], top_left, corner));
-        TC_REQUIRE_OK(tc_cloth_pin(t.in_b[i], top_left, corner));
-    }
+    for (size_t i = 0; i < t.in_a.size(); ++i) t.pin_top_left(i, 6 + 3 * uint32_t(i));
     const float pull[3] = {0.0f, -300.0f, 0.0f};
     TC_REQUIRE_OK(tc_cloth_pull(t.in_a[2], 0, pull));
     TC_REQUIRE_OK(tc_cloth_pull(t.in_b[2], 0, pull));
@@ -165,12 +167,7 @@ TEST_CASE("tc_context_step_cloths steps the listed cloths and leaves the others"
     const float pull[3] = {0.0f, -300.0f, 0.0f};
     TC_REQUIRE_OK(tc_cloth_pull(t.in_a[3], 0, pull));
     TC_REQUIRE_OK(tc_cloth_pull(t.in_b[3], 0, pull));
-    const float corner[3] = {0.0f, 1.0f, 0.0f};
-    for (size_t i = 0; i < t.in_a.size(); ++i) {
-        const uint32_t top_left = vertex_count(t.in_a[i]) - (5 + 2 * uint32_t(i)) - 1;
-        TC_REQUIRE_OK(tc_cloth_pin(t.in_a[i], top_left, corner));
-        TC_REQUIRE_OK(tc_cloth_pin(t.in_b[i], top_left, corner));
-    }
+    for (size_t i = 0; i < t.in_a.size(); ++i) t.pin_top_left(i, 5 + 2 * uint32_t(i));
     std::vector<int> steps(t.in_a.size(), 0);
     for (int f = 0; f < 24; ++f) {
         INFO("frame " << f);

@@ -56,7 +56,7 @@ internal static class SmokeTest
 
     // Configured on an inactive GameObject, then activated: Awake runs with
     // the settings, as it would for a component set up in the inspector.
-    private static TearClothBehaviour MakeGrid(string name, int res, Vector3 at)
+    private static TearClothBehaviour MakeGrid(string name, int res, Vector3 at, TearClothWorld world = null)
     {
         var go = new GameObject(name);
         go.transform.localPosition = at;
@@ -65,6 +65,7 @@ internal static class SmokeTest
         b.Backend = _backend;
         b.ResolutionU = res;
         b.ResolutionV = res;
+        b.World = world;
         go.SetActive(true);
         return b;
     }
@@ -337,20 +338,6 @@ internal static class SmokeTest
         Object.Destroy(camera.gameObject);
     }
 
-    private static TearClothBehaviour MakeMember(string name, int res, TearClothWorld world)
-    {
-        var go = new GameObject(name);
-        go.transform.localPosition = new Vector3(0, 1, 0);
-        go.SetActive(false);
-        var b = go.AddComponent<TearClothBehaviour>();
-        b.Backend = _backend;
-        b.ResolutionU = res;
-        b.ResolutionV = res - 2;
-        b.World = world;
-        go.SetActive(true);
-        return b;
-    }
-
     private static bool SameVertices(TearClothBehaviour a, TearClothBehaviour b)
     {
         Vector3[] va = a.GetComponent<MeshFilter>().sharedMesh.vertices, vb = b.GetComponent<MeshFilter>().sharedMesh.vertices;
@@ -375,8 +362,8 @@ internal static class SmokeTest
         var alone = new List<TearClothBehaviour>();
         for (int k = 0; k < 3; ++k)
         {
-            members.Add(MakeMember("member " + k, 6 + 2 * k, world));
-            alone.Add(MakeMember("alone " + k, 6 + 2 * k, null));
+            members.Add(MakeGrid("member " + k, 6 + 2 * k, new Vector3(0, 1, 0), world));
+            alone.Add(MakeGrid("alone " + k, 6 + 2 * k, new Vector3(0, 1, 0)));
         }
         Expect(world.MemberCount == 3 && members[0].Context == members[2].Context && members[0].Context == world.Context,
                "world: three members share its context");
