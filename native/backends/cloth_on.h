@@ -99,6 +99,7 @@ public:
           rest_diagonal_(bounds_diagonal(m.positions)) {
         cp_.max_faces = face_budget(cp, created_faces_);
         cp_.max_vertices = vertex_budget(cp, created_vertices_);
+        cp_.mean_edge = edge_;
         sp_.pull_mass_floor = pull_mass_floor();
         tips_.init(ex.memory());
     }
@@ -119,6 +120,7 @@ public:
         cp_ = p;
         cp_.max_faces = face_budget(p, created_faces_);
         cp_.max_vertices = vertex_budget(p, created_vertices_);
+        cp_.mean_edge = edge_;
     }
 
     // A frame: its substeps run as one kernel where the backend has one for

@@ -69,6 +69,10 @@ struct CutParams {
     uint32_t max_faces = 0;
     // The most vertices, the same way (see vertex_budget).
     uint32_t max_vertices = 0;
+    // Not a desc field: set by the cloth from its mesh at creation. Its mean
+    // edge length (m, rest shape): the scale of what lies "a hair" beside a
+    // boundary (kAlongBoundary); 0 measures that by each face alone.
+    float mean_edge = 0.0f;
 
     // The values the remesh uses (tearcloth.h documents these floors): a
     // snap below 1e-3 of an edge and a margin below 0.01 would make slivers

@@ -137,7 +137,7 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, slide);
     pos = rest_space ? c.snapped.rest.data() : c.snapped.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, snap, c.edge_status.data(), c.edge_t.data());
-    keep_off_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
+    follow_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), pos, segs, cp.mean_edge);
     snap_beside_bent_nodes(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
     tips_onto_border(ex, st, pos, segs, 2.0f * cp.face_margin_used(), snap, c.edge_status.data(), c.edge_t.data());
     ex.stamp(kCutCrossings);

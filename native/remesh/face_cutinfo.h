@@ -276,7 +276,7 @@ TC_HD TC_INLINE bool spur_near_its_node(const FacePorts& fp, const KnifeInFace& 
 template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
                   const uint32_t* edge_faces, const uint32_t* status, const float* param, const vec3* pos,
-                  SegmentsView segs, float margin, uint32_t* codes, float* bary) {
+                  SegmentsView segs, float margin, const uint32_t* border_node, uint32_t* codes, float* bary) {
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
@@ -284,12 +284,14 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
         uint32_t code = fp.cps;
         float fb[3] = {0.0f, 0.0f, 0.0f};
         // the face's port lies on a border side (or is a node a crossing of
-        // one snapped to)
+        // one snapped to), or is a node on a boundary (a stroke started a
+        // hair beside a crack, where the last one turned back along it)
         auto port_on_border = [&]() {
             bool on = false;
             for (uint32_t j = 0; j < 3; ++j) {
                 const uint32_t e = face_edges[3 * f + j];
                 on |= edge_faces[2 * e + 1] == kNone && status[e] != kEdgeUncut;
+                on |= ((fp.nodes >> j) & 1u) && border_node[n[j]];
             }
             return on;
         };
@@ -379,9 +381,16 @@ template <class Ex>
 void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_status, const float* edge_t,
                           const vec3* pos, SegmentsView segs, float margin, uint32_t* code, float* face_bary,
                           uint32_t* edge_bits) {
-    face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(),
-                 st.topo.edge_faces.data(), edge_status,
-                 edge_t, pos, segs, margin, code, face_bary);
+    Array<uint32_t> border(ex.memory(), st.vertex_count);  // #V: 1 on a boundary
+    border.set_zero();
+    uint32_t* bd = border.data();
+    const uint32_t* edges = st.topo.edges.data();
+    const uint32_t* edge_faces = st.topo.edge_faces.data();
+    ex.for_each(st.topo.edge_count, [=] TC_HD(uint32_t e) {
+        if (edge_faces[2 * e + 1] == kNone) bd[edges[2 * e]] = bd[edges[2 * e + 1]] = 1u;  // the same value from every writer
+    });
+    face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), edges, edge_faces, edge_status,
+                 edge_t, pos, segs, margin, bd, code, face_bary);
     edge_cut_bits(ex, st.topo.edge_count, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(),
                   st.topo.face_edges.data(), code, edge_bits);
 }

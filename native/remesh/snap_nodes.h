@@ -217,38 +217,81 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
 }
 
 // After the crossings are found again on the snapped nodes. A crossing near
-// a boundary node is not bent through it unless the knife meets the boundary
-// there too. Bending a cut onto an earlier crack (or the border) where it
-// does not cross it would pinch the cloth there and cut off a crumb; the
-// crossing stays a CutPoint instead, if at least kBoundarySnap of its edge
-// from the node (closer, a sliver would be worse than the pinch).
-constexpr float kBoundarySnap = 0.01f;
+// a node of a boundary (an earlier crack, or the border) bends through the
+// node like any other, as a blade that wide would cut through to it: left a
+// CutPoint a hair from the node, it made a face that thin beside the
+// boundary (1 to 6 degrees for a knife passing a crack's tip).
+//
+// A knife runs along a boundary edge where it crosses the two other sides of
+// the edge's face within kAlongBoundary of a scale (the cloth's mean edge,
+// or the face's longest side if that is more) from the edge's line, or
+// through the edge's ends, or crosses one of them so and ends in the face
+// that near the edge: a stroke turned back along the crack it just made, or
+// drawn over an earlier crack or a tear. The cloth between knife and
+// boundary is then a ribbon too thin to mesh (cut, it gave 0.3 degrees and
+// crumbs; 0.9 degrees in a soak of wandering strokes and tears), so the
+// knife is bent onto the boundary's nodes there, with every crossing within
+// kSlideSnap of them: it follows the boundary and cuts nothing new, the
+// boundary within kAlongBoundary of that scale of it.
+constexpr float kAlongBoundary = 0.15f;
 
 // moved: #V from snap_nodes. An edge of a moved node meets the knife at that
 // node (rounding may leave the node a hair off the knife's surface on
-// either side), unless the knife also crosses it farther on.
+// either side), unless the knife also crosses it farther on. pos: the
+// positions the crossings were found on; segs: the knife's inner segments
+// (where it ends in a face) and the vertices it starts and ends at (on the
+// knife, as a snapped node); mean_edge: CutParams::mean_edge.
 template <class Ex>
-void keep_off_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param) {
+void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param,
+                       const vec3* pos, SegmentsView segs, float mean_edge) {
+    const uint32_t start_vertex = segs.start_vertex, end_vertex = segs.end_vertex;
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
-    Array<uint32_t> border(ex.memory(), V);  // 0 inside, 1 on a boundary, 2 if the knife meets it near the node
-    uint32_t* bd = border.data();
-    const uint32_t* off = st.topo.corner_offsets.data();
-    const uint32_t* corners = st.topo.corners.data();
+    Array<uint32_t> along(ex.memory(), V);  // #V: 1 where the knife runs along a boundary
+    along.set_zero();
+    uint32_t* al = along.data();
     const uint32_t* fe = st.topo.face_edges.data();
     const uint32_t* ef = st.topo.edge_faces.data();
     const uint32_t* edges = st.topo.edges.data();
-    ex.for_each(V, [=] TC_HD(uint32_t v) {
-        uint32_t on = 0, met = 0;
-        for (uint32_t i = off[v]; i < off[v + 1]; ++i) {
-            const uint32_t f = corners[i] / 3, k = corners[i] % 3;
-            for (uint32_t s = 1; s <= 2; ++s) {
-                const uint32_t e = fe[3 * f + (k + s) % 3];
-                if (ef[2 * e + 1] != kNone) continue;
-                on = 1;
-                if (status[e] == (edges[2 * e] == v ? kEdgeSnapLo : kEdgeSnapHi)) met = 1;
-            }
+    const uint32_t* faces = st.faces.data();
+    ex.for_each(E, [=] TC_HD(uint32_t e) {
+        if (ef[2 * e + 1] != kNone) return;
+        const uint32_t f = ef[2 * e];
+        uint32_t k = 0;  // the face's side e, opposite its corner k
+        while (k < 2 && fe[3 * f + k] != e) ++k;
+        const vec3 a = pos[edges[2 * e]], d = pos[edges[2 * e + 1]] - a;
+        float scale2 = mean_edge * mean_edge;
+        for (uint32_t j = 0; j < 3; ++j) {
+            const vec3 side = pos[faces[3 * f + (j + 1) % 3]] - pos[faces[3 * f + j]];
+            scale2 = maxf(scale2, dot(side, side));
         }
-        bd[v] = on + met;
+        const float reach2 = kAlongBoundary * kAlongBoundary * scale2;
+        // |(p - a) x d|^2 = p's distance from the edge's line^2 * |d|^2
+        auto near_edge = [&](vec3 p) {
+            const vec3 c = cross(p - a, d);
+            return dot(c, c) < reach2 * dot(d, d);
+        };
+        uint32_t open = 0;  // sides the knife does not cross
+        for (uint32_t s = 1; s <= 2; ++s) {
+            // side (k + s) % 3 joins corner k to the end of e at corner (k + 3 - s) % 3
+            const uint32_t side = fe[3 * f + (k + s) % 3], end = faces[3 * f + (k + 3 - s) % 3];
+            const uint32_t lo = edges[2 * side], hi = edges[2 * side + 1], st_s = status[side];
+            if (end == start_vertex || end == end_vertex || st_s == (lo == end ? kEdgeSnapLo : kEdgeSnapHi)) continue;
+            if (st_s == kEdgeUncut) {
+                ++open;
+                continue;
+            }
+            if (st_s != kEdgeCutPoint || !near_edge(lerp(pos[lo], pos[hi], param[side]))) return;
+        }
+        if (open == 2) return;
+        if (open == 1) {
+            // where the knife ends (or starts) in the face, it must do so beside the edge
+            vec3 P[3];
+            for (uint32_t j = 0; j < 3; ++j) P[j] = pos[faces[3 * f + j]];
+            const KnifeInFace kf = knife_in_face(P, segs);
+            if (kf.inner != 1 || !kf.tips || !near_edge(P[0] * kf.ib[0] + P[1] * kf.ib[1] + P[2] * kf.ib[2])) return;
+        }
+        al[edges[2 * e]] = 1u;  // the same value from every writer; read only by the pass below
+        al[edges[2 * e + 1]] = 1u;
     });
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         const uint32_t lo = edges[2 * e], hi = edges[2 * e + 1];
@@ -257,16 +300,17 @@ void keep_off_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, ui
             if (status[e] != away) status[e] = moved[lo] ? kEdgeSnapLo : kEdgeSnapHi;
             return;
         }
-        if (ef[2 * e + 1] == kNone) return;
-        const uint32_t st_e = status[e];
-        const uint32_t node = st_e == kEdgeSnapLo ? edges[2 * e] : (st_e == kEdgeSnapHi ? edges[2 * e + 1] : kNone);
+        if (status[e] != kEdgeCutPoint || ef[2 * e + 1] == kNone) return;
         const float t = param[e];
-        if (node != kNone && bd[node] == 1u && t >= kBoundarySnap && t <= 1.0f - kBoundarySnap) status[e] = kEdgeCutPoint;
+        const bool at_lo = al[lo] && t < kSlideSnap, at_hi = al[hi] && t > 1.0f - kSlideSnap;
+        if (at_lo && (!at_hi || t <= 0.5f)) status[e] = kEdgeSnapLo;
+        else if (at_hi) status[e] = kEdgeSnapHi;
     });
 }
 
 // A node the cut bends through (a crossing snapped to it, the node not slid:
-// held in the face the knife ends or turns in, pinned, or vetoed) takes the
+// on a boundary, held in the face the knife ends or turns in, pinned, or
+// vetoed) takes the
 // crossings of its other edges that lie within kSlideSnap of it too: the
 // knife passes a hair from the node, and a CutPoint at a tenth of the edge
 // beside the bent path made a boundary edge that short and a sliver beside it

@@ -16,6 +16,19 @@ def triangle_normals(positions, indices):
     return np.cross(x[f[:, 1]] - x[f[:, 0]], x[f[:, 2]] - x[f[:, 0]])
 
 
+def smallest_angles_deg(positions, indices):
+    """The smallest corner angle of every triangle, in degrees, in float64."""
+    x = np.asarray(positions, dtype=np.float64)
+    f = np.asarray(indices, dtype=np.int64).reshape(-1, 3)
+    worst = np.full(len(f), 180.0)
+    for k in range(3):
+        u = x[f[:, (k + 1) % 3]] - x[f[:, k]]
+        v = x[f[:, (k + 2) % 3]] - x[f[:, k]]
+        c = np.einsum("ij,ij->i", u, v) / (np.linalg.norm(u, axis=1) * np.linalg.norm(v, axis=1))
+        worst = np.minimum(worst, np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
+    return worst
+
+
 def unique_edges(indices):
     """(E, 2) sorted vertex pairs of the triangles' edges, each edge once."""
     f = np.asarray(indices, dtype=np.int64).reshape(-1, 3)

@@ -54,6 +54,48 @@ def test_a_drag_across_a_hanging_cloth_one_stroke_a_frame_cuts_off_its_lower_par
     assert np.min(x[ids == top_piece, 1]) > 0.3  # the upper part still hangs from its pins
 
 
+def _drag_out_and_back(ctx, scenes_dir):
+    """A hanging cloth at rest; the mouse drags halfway across, turns back a
+    hair beside the cut it just made (a thirtieth of an edge), then goes all
+    the way across. Returns the cloth, its smallest angle as loaded, the
+    smallest angle after any stroke, and the piece count after each stroke."""
+    cloth, pos, faces = _hanging(ctx, scenes_dir, "cloth_2822.obj")
+    own = tcutil.smallest_angles_deg(pos, faces).min()
+    for _ in range(120):
+        cloth.step(1.0 / 60.0)
+    hair = 0.002  # ndc: a thousandth of the cloth's width
+    path = [(x, 0.0) for x in np.linspace(-1.25, 0.2, 30)]
+    path += [(x, hair) for x in np.linspace(0.2, -0.6, 16)[1:]]
+    path += [(x, 0.0) for x in np.linspace(-0.6, 1.25, 38)[1:]]
+    cam = _camera(0.0)
+    smallest, pieces = 180.0, []
+    for i in range(len(path) - 1):
+        cloth.cut_screen(cam, [path[i], path[i + 1]])
+        cloth.step(1.0 / 60.0)
+        smallest = min(smallest, tcutil.smallest_angles_deg(cloth.rest_positions, cloth.indices).min())
+        pieces.append(cloth.piece_count())
+    return cloth, own, smallest, pieces
+
+
+def test_a_drag_that_turns_back_along_its_cut_follows_it(ctx, scenes_dir):
+    # the way back follows the cut: the hair of cloth between them comes off
+    # as no piece, until the drag goes on past the crack's tip and across
+    cloth, own, smallest, pieces = _drag_out_and_back(ctx, scenes_dir)
+    assert pieces[:58] == [1] * 58  # out, back and out again, short of the tip
+    areas = np.sort(tcutil.piece_areas(cloth))[::-1]
+    assert areas[0] == pytest.approx(0.5, abs=0.05) and areas[1] == pytest.approx(0.5, abs=0.05)
+    assert areas.sum() == pytest.approx(1.0, rel=1e-4)
+
+
+@pytest.mark.xfail(strict=True, reason="where the drag goes on past the crack's tip a hair off it, the cut bends "
+                   "through the tip and closes a crumb of 0.03 faces; the stroke entering over the side border "
+                   "leaves an 8 degree face (docs/cutting.md, Known limits)")
+def test_a_drag_that_turns_back_along_its_cut_leaves_no_crumb_and_no_sliver(ctx, scenes_dir):
+    cloth, own, smallest, pieces = _drag_out_and_back(ctx, scenes_dir)
+    assert cloth.piece_count() == 2
+    assert smallest >= min(10.0, own)
+
+
 def test_a_point_pull_tears_a_hanging_cloth_into_a_few_pieces(ctx, scenes_dir):
     cloth, pos, faces = _hanging(ctx, scenes_dir, "cloth_2822.obj", tear_strain=1.5)
     grab = int(np.argmin(np.abs(pos[:, 0] - 0.5) + 10 * pos[:, 1]))  # the bottom middle

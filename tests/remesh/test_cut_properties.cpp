@@ -61,16 +61,14 @@ TEST(CutProperties, InvariantsHoldAfterEveryOneOfThousandsOfRandomCuts) {
 TEST(CutProperties, NewFacesRespectTheAreaBoundOfTheSnappingThreshold) {
     // A crossing sits at t in [snap, 1 - snap] of its edge and a face
     // CutPoint at barycentric coordinates >= margin, so every sub-face keeps
-    // at least snap * min(snap, margin) of its parent's area; except beside a
-    // boundary node the knife passes without meeting the boundary, where the
-    // crossing is not bent onto the boundary (that would pinch) and stays at
-    // t >= kBoundarySnap (snap_nodes.h): there the bound is kBoundarySnap
-    // times min(snap, margin). A node that slid onto the knife keeps its faces
-    // at a fifth of their area at least, which the parent (the original face
-    // under the sub-face's centre) does not see: the bound is a fifth lower.
+    // at least snap * min(snap, margin) of its parent's area (a crossing
+    // nearer a node, a boundary node too, bends through it). A node that
+    // slid onto the knife keeps its faces at a fifth of their area at least,
+    // which the parent (the original face under the sub-face's centre) does
+    // not see: the bound is a fifth lower.
     auto be = backend_under_test();
     const tc::CutParams cp;
-    const double bound = 0.2 * tc::kBoundarySnap * std::min(cp.snap, cp.face_margin);
+    const double bound = 0.2 * cp.snap * std::min(cp.snap, cp.face_margin);
     std::mt19937 rng(777);
     double worst = 1.0;
     for (int trial = 0; trial < 300; ++trial) {

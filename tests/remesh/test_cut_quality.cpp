@@ -91,8 +91,8 @@ double cut_strokes(const tc::HostMesh& m, const std::vector<std::vector<vec3>>& 
     }
     expect_valid_mesh(s, total_area(m.positions, m.faces), where);
     EXPECT_EQ(c->pieces(nullptr), expect_pieces) << where;
-    std::printf("%-44s smallest angle %5.2f (mesh's own %5.2f)\n", where.c_str(), a,
-                smallest_angle_deg(m.positions, m.faces));
+    std::printf("%-44s smallest angle %5.2f (mesh's own %5.2f), %u pieces\n", where.c_str(), a,
+                smallest_angle_deg(m.positions, m.faces), c->pieces(nullptr));
     return a;
 }
 
@@ -160,4 +160,44 @@ TEST(CutQuality, SixCrossingCutsKeepTheirFloor) {
     }
     for (const Mesh& x : quality_meshes())
         EXPECT_GE(cut_strokes(x.m, cuts, 12, x.name + ", six crossing cuts"), 10.0) << x.name;
+}
+
+// A knife run a hair beside a crack (a stroke turned back along the crack it
+// just made, or drawn over an earlier one), on either side of it: the hair of
+// cloth between them is below what the mesh can hold, so the knife follows
+// the crack there and cuts no ribbon of slivers off it.
+TEST(CutQuality, AKnifeRunBesideACrackCutsNoRibbon) {
+    for (const Mesh& x : quality_meshes()) {
+        const float h = float(mean_edge_length(x.m));
+        for (float off : {0.005f, 0.02f, 0.05f, -0.005f, -0.02f, -0.05f}) {
+            const float y = 0.55f + off * h;
+            const std::string at = std::to_string(off) + " edges off";
+            // across the whole cloth, then beside it over its middle
+            EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {1.1f, 0.55f, 0}}, {{0.2f, y, 0}, {0.8f, y, 0}}}, 2,
+                                  x.name + ", beside a crack, " + at),
+                      10.0)
+                << x.name << " " << at;
+            // a crack that ends inside, and the next stroke back along it
+            EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {0.6f, 0.55f, 0}}, {{0.6f, 0.55f, 0}, {0.25f, y, 0}}}, 1,
+                                  x.name + ", back along its crack, " + at),
+                      10.0)
+                << x.name << " " << at;
+        }
+    }
+}
+
+// A knife passing a crack's tip a hair away, on either side: it cuts through
+// to the tip, as a blade that wide would, rather than leave a face that thin
+// between its cut and the tip (0.8 to 6 degrees).
+TEST(CutQuality, AKnifePassingACrackTipByAHairCutsThroughToIt) {
+    for (const Mesh& x : quality_meshes()) {
+        const float h = float(mean_edge_length(x.m));
+        for (float off : {0.005f, 0.02f, -0.005f, -0.02f}) {
+            const float at = 0.5f + off * h;
+            const std::string where = x.name + ", by a crack's tip, " + std::to_string(off) + " edges off";
+            EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {0.5f, 0.55f, 0}}, {{at, 0.3f, 0}, {at, 0.8f, 0}}}, 1, where),
+                      10.0)
+                << where;
+        }
+    }
 }

@@ -260,6 +260,7 @@ TEST(Tear, ASoakOfStrokesPullsAndTearsKeepsEveryInvariant) {
         const double area0 = total_area(m.positions, m.faces);
         vec3 last{0, 0, 0};
         int diverged = 0;
+        double smallest = 180.0;
         for (int f = 0; f < 100; ++f) {
             if (f % 40 == 0) last = vec3{u(rng), u(rng), 0};
             const vec3 seg[2] = {last, last + vec3{s(rng), s(rng), 0}};
@@ -274,6 +275,7 @@ TEST(Tear, ASoakOfStrokesPullsAndTearsKeepsEveryInvariant) {
             const tc::ClothSnapshot snap = c->snapshot();
             const std::string where = "seed " + std::to_string(seed) + " frame " + std::to_string(f);
             expect_valid_mesh(snap, area0, where);
+            smallest = std::min(smallest, smallest_angle_deg(snap.rest, snap.faces));
             for (size_t q = 0; q < snap.faces.size() / 3; ++q)
                 ASSERT_GT(tri_area(snap.rest[snap.faces[3 * q]], snap.rest[snap.faces[3 * q + 1]],
                                    snap.rest[snap.faces[3 * q + 2]]),
@@ -282,5 +284,11 @@ TEST(Tear, ASoakOfStrokesPullsAndTearsKeepsEveryInvariant) {
             if (HasFatalFailure()) return;
         }
         EXPECT_EQ(diverged, 0) << "seed " << seed;
+        // not the 10 degrees of a drag: where the walk turns back at a sharp
+        // angle to a crack, the cloth between them is a wedge that sharp
+        // (docs/cutting.md, Known limits); 0.47 and 1.02 before knives that
+        // pass a boundary by a hair followed it
+        std::printf("seed %d: smallest angle %.2f degrees over 100 frames\n", seed, smallest);
+        EXPECT_GE(smallest, 5.0) << "seed " << seed;
     }
 }
