@@ -226,7 +226,8 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
 // the edge's face within kAlongBoundary of a scale (the cloth's mean edge,
 // or the face's longest side if that is more) from the edge's line, or
 // through the edge's ends, or crosses one of them so and ends in the face
-// that near the edge: a stroke turned back along the crack it just made, or
+// that near the edge, and runs within 20 degrees of the edge between the
+// two: a stroke turned back along the crack it just made, or
 // drawn over an earlier crack or a tear. The cloth between knife and
 // boundary is then a ribbon too thin to mesh (cut, it gave 0.3 degrees and
 // crumbs; 0.9 degrees in a soak of wandering strokes and tears), so the
@@ -234,6 +235,8 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
 // kSlideSnap of them: it follows the boundary and cuts nothing new, the
 // boundary within kAlongBoundary of that scale of it.
 constexpr float kAlongBoundary = 0.15f;
+// ... and the knife there within this angle of the edge (sin^2 of 20 degrees).
+constexpr float kAlongSin2 = 0.117f;
 
 // moved: #V from snap_nodes. An edge of a moved node meets the knife at that
 // node (rounding may leave the node a hair off the knife's surface on
@@ -270,26 +273,37 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
             const vec3 c = cross(p - a, d);
             return dot(c, c) < reach2 * dot(d, d);
         };
-        uint32_t open = 0;  // sides the knife does not cross
+        // where the knife meets each side: its crossing, or the side's end
+        // at the edge where the knife passes through that; where it meets
+        // one side not at all, it must end in the face
+        vec3 q[2];
+        int open = -1;
         for (uint32_t s = 1; s <= 2; ++s) {
             // side (k + s) % 3 joins corner k to the end of e at corner (k + 3 - s) % 3
             const uint32_t side = fe[3 * f + (k + s) % 3], end = faces[3 * f + (k + 3 - s) % 3];
             const uint32_t lo = edges[2 * side], hi = edges[2 * side + 1], st_s = status[side];
-            if (end == start_vertex || end == end_vertex || st_s == (lo == end ? kEdgeSnapLo : kEdgeSnapHi)) continue;
-            if (st_s == kEdgeUncut) {
-                ++open;
-                continue;
+            if (end == start_vertex || end == end_vertex || st_s == (lo == end ? kEdgeSnapLo : kEdgeSnapHi)) {
+                q[s - 1] = pos[end];
+            } else if (st_s == kEdgeCutPoint) {
+                q[s - 1] = lerp(pos[lo], pos[hi], param[side]);
+                if (!near_edge(q[s - 1])) return;
+            } else if (st_s == kEdgeUncut && open < 0) {
+                open = int(s - 1);
+            } else {
+                return;
             }
-            if (st_s != kEdgeCutPoint || !near_edge(lerp(pos[lo], pos[hi], param[side]))) return;
         }
-        if (open == 2) return;
-        if (open == 1) {
-            // where the knife ends (or starts) in the face, it must do so beside the edge
+        if (open >= 0) {
             vec3 P[3];
             for (uint32_t j = 0; j < 3; ++j) P[j] = pos[faces[3 * f + j]];
             const KnifeInFace kf = knife_in_face(P, segs);
-            if (kf.inner != 1 || !kf.tips || !near_edge(P[0] * kf.ib[0] + P[1] * kf.ib[1] + P[2] * kf.ib[2])) return;
+            q[open] = P[0] * kf.ib[0] + P[1] * kf.ib[1] + P[2] * kf.ib[2];
+            if (kf.inner != 1 || !kf.tips || !near_edge(q[open])) return;
         }
+        // and run along the edge, not across its line beside the face (a
+        // knife crossing a crack by a short edge of it passes near both ends)
+        const vec3 w = q[1] - q[0], c = cross(w, d);
+        if (!(dot(c, c) <= kAlongSin2 * dot(w, w) * dot(d, d))) return;
         al[edges[2 * e]] = 1u;  // the same value from every writer; read only by the pass below
         al[edges[2 * e + 1]] = 1u;
     });

@@ -9,6 +9,7 @@
 
 #include "remesh_support.h"
 #include "scene_obj.h"
+#include "topology/locality_order.h"
 
 using namespace tct;
 
@@ -200,4 +201,45 @@ TEST(CutQuality, AKnifePassingACrackTipByAHairCutsThroughToIt) {
                 << where;
         }
     }
+}
+
+// The bench's scene 16: six slits through one point, ending inside the
+// cloth. The cloth stays one piece: where a slit passes the junction of the
+// earlier ones, bending it through their nodes must not close a crumb.
+TEST(CutQuality, SixSlitsThroughOnePointLeaveOnePiece) {
+    for (const Mesh& x : quality_meshes())
+        for (float cx : {0.5f, 0.503f}) {
+            std::vector<std::vector<vec3>> slits;
+            for (int k = 0; k < 6; ++k) {
+                const float a = 3.14159265f * float(k) / 6.0f;
+                const vec3 d{0.35f * std::cos(a), 0.35f * std::sin(a), 0}, c{cx, 0.5f, 0};
+                slits.push_back({c - d, c + d});
+            }
+            const std::string where = x.name + ", six slits through (" + std::to_string(cx) + ", 0.5)";
+            EXPECT_GE(cut_strokes(x.m, slits, 1, where), 10.0) << where;
+            // as the bench cuts them: the mesh renumbered as tc_mesh_reorder
+            // does, a curtain hung by its top corners, a step and a slit a
+            // frame
+            tc::HostMesh m = x.m;
+            tc::reorder_for_locality(m);
+            auto be = backend_under_test();
+            auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
+            for (const vec3 corner : {vec3{0, 1, 0}, vec3{1, 1, 0}}) {
+                uint32_t best = 0;
+                for (uint32_t i = 0; i < m.positions.size(); ++i)
+                    if (tc::length(m.positions[i] - corner) < tc::length(m.positions[best] - corner)) best = i;
+                c->pin(best, m.positions[best]);
+            }
+            for (int f = 0; f < 5; ++f) c->step(1.0f / 60.0f);
+            double a = 180.0;
+            for (int f = 0; f < 6; ++f) {
+                c->step(1.0f / 60.0f);
+                if (f < 6) c->cut(tc::knife_from_blade(slits[f].data(), 2, vec3{0, 0, 0.1f}), true);
+                const tc::ClothSnapshot s = c->snapshot();
+                a = std::min(a, smallest_angle_deg(s.rest, s.faces));
+            }
+            std::printf("%-44s smallest angle %5.2f, %u pieces\n", (where + ", hanging").c_str(), a, c->pieces(nullptr));
+            EXPECT_EQ(c->pieces(nullptr), 1u) << where << ", hanging";
+            EXPECT_GE(a, 10.0) << where << ", hanging";
+        }
 }
