@@ -1,5 +1,6 @@
 // cut_mesh.h - a cut from start to commit, the stages in order:
-//   edge_crossings -> snap_nodes -> tips_onto_border -> face_cutinfo ->
+//   edge_crossings -> snap_nodes -> edge_crossings -> follow_boundaries ->
+//   snap_beside_bent_nodes -> tips_onto_border -> face_cutinfo ->
 //   edge_cut_bits -> refine_mesh (counts, scans, new nodes, new faces) ->
 //   build_topology of the refined mesh ->
 //   node_wedges (node mapping) -> final attributes -> flip_edges -> topology ->

@@ -171,14 +171,14 @@ TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const
     float gap2 = 0.0f;
     for (int i = 0; i < 3; ++i) gap2 += (k.ib[i] - fp.pb[i]) * (k.ib[i] - fp.pb[i]) * hi * hi;
     if (port_may_end && (!(lo <= hi) || ((fp.cps != 0u || fresh) && gap2 < kTipNearPort * kTipNearPort))) return true;
-    // A fresh stroke that only grazes the cloth's border (it ends, or
-    // starts, within kTipNearPort of where it crossed a border side, or on
-    // it) cuts nothing there: its CutPoint, so near the border side (or
-    // pushed inwards), would make slivers beside it. Cutting nothing, the
-    // stroke is held and the next one goes on with it (Cloth::cut), so a drag
-    // that enters a hair at a time still cuts, once it is a quarter of a face
-    // in. (Inside the cloth the one-port crack is kept: the crack a loop
-    // closes onto starts so.)
+    // A fresh stroke that only grazes a boundary (it ends, or starts, within
+    // kTipNearPort of where it crossed a border side or of a boundary node
+    // it passed through, or on it) cuts nothing there: its CutPoint, so near
+    // the boundary (or pushed inwards), would make slivers beside it. Cutting
+    // nothing, the stroke is held and the next one goes on with it
+    // (Cloth::cut), so a drag that enters a hair at a time still cuts, once
+    // it is a quarter of a face in. (At a port inside the cloth the one-port
+    // crack is kept: the crack a loop closes onto starts so.)
     if (fresh && !other_end_at_tip && port_on_border && (!(lo <= hi) || gap2 < kTipNearPort * kTipNearPort))
         return true;
     if (lo <= hi)

@@ -20,6 +20,7 @@
 #pragma once
 
 #include "core/cloth_state.h"
+#include "exec/atomics.h"
 #include "remesh/cut_codes.h"
 #include "remesh/face_cutinfo.h"
 
@@ -220,20 +221,20 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
 // a node of a boundary (an earlier crack, or the border) bends through the
 // node like any other, as a blade that wide would cut through to it: left a
 // CutPoint a hair from the node, it made a face that thin beside the
-// boundary (1 to 6 degrees for a knife passing a crack's tip).
+// boundary (0.8 to 6 degrees for a knife passing a crack's tip).
 //
 // A knife runs along a boundary edge where it crosses the two other sides of
 // the edge's face within kAlongBoundary of a scale (the cloth's mean edge,
 // or the face's longest side if that is more) from the edge's line, or
 // through the edge's ends, or crosses one of them so and ends in the face
-// that near the edge, and runs within 20 degrees of the edge between the
-// two: a stroke turned back along the crack it just made, or
-// drawn over an earlier crack or a tear. The cloth between knife and
-// boundary is then a ribbon too thin to mesh (cut, it gave 0.3 degrees and
-// crumbs; 0.9 degrees in a soak of wandering strokes and tears), so the
-// knife is bent onto the boundary's nodes there, with every crossing within
-// kSlideSnap of them: it follows the boundary and cuts nothing new, the
-// boundary within kAlongBoundary of that scale of it.
+// that near the edge; and runs within 20 degrees of the edge between the
+// two: a stroke turned back along the crack it just made, or drawn over an
+// earlier crack or a tear. The cloth between knife and boundary is then a
+// ribbon too thin to mesh (cut, it gave 0.3 degrees and crumbs, and most of
+// the faces below 10 degrees in a soak of wandering strokes and tears), so
+// those crossings bend onto the edge's nodes, and so does every other
+// crossing within kSlideSnap of them: the knife follows the boundary and
+// cuts nothing new, the boundary within kAlongBoundary of that scale of it.
 constexpr float kAlongBoundary = 0.15f;
 // ... and the knife there within this angle of the edge (sin^2 of 20 degrees).
 constexpr float kAlongSin2 = 0.117f;
@@ -250,8 +251,11 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
     const uint32_t start_vertex = segs.start_vertex, end_vertex = segs.end_vertex;
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
     Array<uint32_t> along(ex.memory(), V);  // #V: 1 where the knife runs along a boundary
+    Array<uint32_t> onto(ex.memory(), E);   // #E: 1 (2) to bend a crossing onto the edge's lower (higher) node
     along.set_zero();
+    onto.set_zero();
     uint32_t* al = along.data();
+    uint32_t* on = onto.data();
     const uint32_t* fe = st.topo.face_edges.data();
     const uint32_t* ef = st.topo.edge_faces.data();
     const uint32_t* edges = st.topo.edges.data();
@@ -262,11 +266,11 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
         uint32_t k = 0;  // the face's side e, opposite its corner k
         while (k < 2 && fe[3 * f + k] != e) ++k;
         const vec3 a = pos[edges[2 * e]], d = pos[edges[2 * e + 1]] - a;
+        if (!(dot(d, d) > 0.0f)) return;
+        vec3 P[3];
+        for (uint32_t j = 0; j < 3; ++j) P[j] = pos[faces[3 * f + j]];
         float scale2 = mean_edge * mean_edge;
-        for (uint32_t j = 0; j < 3; ++j) {
-            const vec3 side = pos[faces[3 * f + (j + 1) % 3]] - pos[faces[3 * f + j]];
-            scale2 = maxf(scale2, dot(side, side));
-        }
+        for (uint32_t j = 0; j < 3; ++j) scale2 = maxf(scale2, dot(P[(j + 1) % 3] - P[j], P[(j + 1) % 3] - P[j]));
         const float reach2 = kAlongBoundary * kAlongBoundary * scale2;
         // |(p - a) x d|^2 = p's distance from the edge's line^2 * |d|^2
         auto near_edge = [&](vec3 p) {
@@ -279,10 +283,12 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
         vec3 q[2];
         int open = -1;
         for (uint32_t s = 1; s <= 2; ++s) {
-            // side (k + s) % 3 joins corner k to the end of e at corner (k + 3 - s) % 3
-            const uint32_t side = fe[3 * f + (k + s) % 3], end = faces[3 * f + (k + 3 - s) % 3];
+            // side (k + s) % 3 joins corner k to the end of e at corner m
+            const uint32_t m = (k + 3 - s) % 3, side = fe[3 * f + (k + s) % 3], end = faces[3 * f + m];
             const uint32_t lo = edges[2 * side], hi = edges[2 * side + 1], st_s = status[side];
-            if (end == start_vertex || end == end_vertex || st_s == (lo == end ? kEdgeSnapLo : kEdgeSnapHi)) {
+            const bool from_end = (end == start_vertex && knife_enters_corner(P, m, segs.start_normal, segs.start_way)) ||
+                                  (end == end_vertex && knife_enters_corner(P, m, segs.end_normal, segs.end_way));
+            if (from_end || st_s == (lo == end ? kEdgeSnapLo : kEdgeSnapHi)) {
                 q[s - 1] = pos[end];
             } else if (st_s == kEdgeCutPoint) {
                 q[s - 1] = lerp(pos[lo], pos[hi], param[side]);
@@ -294,8 +300,6 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
             }
         }
         if (open >= 0) {
-            vec3 P[3];
-            for (uint32_t j = 0; j < 3; ++j) P[j] = pos[faces[3 * f + j]];
             const KnifeInFace kf = knife_in_face(P, segs);
             q[open] = P[0] * kf.ib[0] + P[1] * kf.ib[1] + P[2] * kf.ib[2];
             if (kf.inner != 1 || !kf.tips || !near_edge(q[open])) return;
@@ -303,9 +307,15 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
         // and run along the edge, not across its line beside the face (a
         // knife crossing a crack by a short edge of it passes near both ends)
         const vec3 w = q[1] - q[0], c = cross(w, d);
-        if (!(dot(c, c) <= kAlongSin2 * dot(w, w) * dot(d, d))) return;
+        if (!(dot(w, w) > 0.0f) || !(dot(c, c) <= kAlongSin2 * dot(w, w) * dot(d, d))) return;
         al[edges[2 * e]] = 1u;  // the same value from every writer; read only by the pass below
         al[edges[2 * e + 1]] = 1u;
+        // the crossings found near the edge bend onto its ends, however far
+        // along their sides (an OR of the two faces' choices: any order)
+        for (uint32_t s = 1; s <= 2; ++s) {
+            const uint32_t side = fe[3 * f + (k + s) % 3], end = faces[3 * f + (k + 3 - s) % 3];
+            if (status[side] == kEdgeCutPoint) atomic_or(on + side, edges[2 * side] == end ? 1u : 2u);
+        }
     });
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         const uint32_t lo = edges[2 * e], hi = edges[2 * e + 1];
@@ -316,9 +326,10 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
         }
         if (status[e] != kEdgeCutPoint || ef[2 * e + 1] == kNone) return;
         const float t = param[e];
-        const bool at_lo = al[lo] && t < kSlideSnap, at_hi = al[hi] && t > 1.0f - kSlideSnap;
-        if (at_lo && (!at_hi || t <= 0.5f)) status[e] = kEdgeSnapLo;
-        else if (at_hi) status[e] = kEdgeSnapHi;
+        const uint32_t o = on[e];
+        if (o == 3u) status[e] = t <= 0.5f ? kEdgeSnapLo : kEdgeSnapHi;
+        else if (o == 1u || (o == 0u && al[lo] && t < kSlideSnap)) status[e] = kEdgeSnapLo;
+        else if (o == 2u || (o == 0u && al[hi] && t > 1.0f - kSlideSnap)) status[e] = kEdgeSnapHi;
     });
 }
 

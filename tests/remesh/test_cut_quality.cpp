@@ -72,8 +72,17 @@ double boundary_off_path(const tc::ClothSnapshot& s, uint32_t first_new, const s
     return worst;
 }
 
+// The rest length of the cloth's boundary (its border and every crack side).
+double boundary_length(const tc::ClothSnapshot& s) {
+    double sum = 0;
+    for (const auto& kv : undirected_edges(s.faces))
+        if (kv.second == 1) sum += tc::length(s.rest[kv.first.second] - s.rest[kv.first.first]);
+    return sum;
+}
+
+// boundary (optional): the boundary's length after each stroke.
 double cut_strokes(const tc::HostMesh& m, const std::vector<std::vector<vec3>>& strokes, uint32_t expect_pieces,
-                   const std::string& where, double* off_path_edges = nullptr) {
+                   const std::string& where, double* off_path_edges = nullptr, std::vector<double>* boundary = nullptr) {
     auto be = backend_under_test();
     auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
     double a = 180.0;  // the smallest angle after any stroke: a later one may mend what an earlier one made
@@ -81,6 +90,7 @@ double cut_strokes(const tc::HostMesh& m, const std::vector<std::vector<vec3>>& 
         c->cut(tc::knife_from_blade(st.data(), uint32_t(st.size()), vec3{0, 0, 0.1f}), true);
         const tc::ClothSnapshot s = c->snapshot();
         a = std::min(a, smallest_angle_deg(s.rest, s.faces));
+        if (boundary) boundary->push_back(boundary_length(s));
     }
     const tc::ClothSnapshot s = c->snapshot();
     if (off_path_edges) {
@@ -173,23 +183,29 @@ TEST(CutQuality, AKnifeRunBesideACrackCutsNoRibbon) {
         for (float off : {0.005f, 0.02f, 0.05f, -0.005f, -0.02f, -0.05f}) {
             const float y = 0.55f + off * h;
             const std::string at = std::to_string(off) + " edges off";
-            // across the whole cloth, then beside it over its middle
+            // across the whole cloth, then beside it over its middle; the
+            // second stroke adds no boundary: it follows the crack
+            std::vector<double> b;
             EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {1.1f, 0.55f, 0}}, {{0.2f, y, 0}, {0.8f, y, 0}}}, 2,
-                                  x.name + ", beside a crack, " + at),
+                                  x.name + ", beside a crack, " + at, nullptr, &b),
                       10.0)
                 << x.name << " " << at;
+            EXPECT_NEAR(b[1], b[0], 1e-5 * b[0]) << x.name << " " << at << ": the stroke beside the crack cut";
             // a crack that ends inside, and the next stroke back along it
+            b.clear();
             EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {0.6f, 0.55f, 0}}, {{0.6f, 0.55f, 0}, {0.25f, y, 0}}}, 1,
-                                  x.name + ", back along its crack, " + at),
+                                  x.name + ", back along its crack, " + at, nullptr, &b),
                       10.0)
                 << x.name << " " << at;
+            EXPECT_NEAR(b[1], b[0], 1e-5 * b[0]) << x.name << " " << at << ": the stroke back along the crack cut";
         }
     }
 }
 
-// A knife passing a crack's tip a hair away, on either side: it cuts through
-// to the tip, as a blade that wide would, rather than leave a face that thin
-// between its cut and the tip (0.8 to 6 degrees).
+// A knife a hair from a crack's tip: past it (or, on the other side,
+// across the crack just behind it), it cuts through to the tip's nodes, as
+// a blade that wide would, rather than leave a face that thin between its
+// cut and the crack (0.8 to 6 degrees).
 TEST(CutQuality, AKnifePassingACrackTipByAHairCutsThroughToIt) {
     for (const Mesh& x : quality_meshes()) {
         const float h = float(mean_edge_length(x.m));
@@ -234,7 +250,7 @@ TEST(CutQuality, SixSlitsThroughOnePointLeaveOnePiece) {
             double a = 180.0;
             for (int f = 0; f < 6; ++f) {
                 c->step(1.0f / 60.0f);
-                if (f < 6) c->cut(tc::knife_from_blade(slits[f].data(), 2, vec3{0, 0, 0.1f}), true);
+                c->cut(tc::knife_from_blade(slits[f].data(), 2, vec3{0, 0, 0.1f}), true);
                 const tc::ClothSnapshot s = c->snapshot();
                 a = std::min(a, smallest_angle_deg(s.rest, s.faces));
             }

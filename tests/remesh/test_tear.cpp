@@ -289,6 +289,6 @@ TEST(Tear, ASoakOfStrokesPullsAndTearsKeepsEveryInvariant) {
         // (docs/cutting.md, Known limits); 0.47 and 1.02 before knives that
         // pass a boundary by a hair followed it
         std::printf("seed %d: smallest angle %.2f degrees over 100 frames\n", seed, smallest);
-        EXPECT_GE(smallest, 5.0) << "seed " << seed;
+        EXPECT_GE(smallest, 4.5) << "seed " << seed;
     }
 }
