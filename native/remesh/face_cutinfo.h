@@ -14,6 +14,7 @@
 #include "core/topology.h"
 #include "remesh/cut_codes.h"
 #include "remesh/segment_triangle.h"
+#include "topology/boundary_vertices.h"
 
 namespace tc {
 
@@ -381,16 +382,9 @@ template <class Ex>
 void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_status, const float* edge_t,
                           const vec3* pos, SegmentsView segs, float margin, uint32_t* code, float* face_bary,
                           uint32_t* edge_bits) {
-    Array<uint32_t> border(ex.memory(), st.vertex_count);  // #V: 1 on a boundary
-    border.set_zero();
-    uint32_t* bd = border.data();
-    const uint32_t* edges = st.topo.edges.data();
-    const uint32_t* edge_faces = st.topo.edge_faces.data();
-    ex.for_each(st.topo.edge_count, [=] TC_HD(uint32_t e) {
-        if (edge_faces[2 * e + 1] == kNone) bd[edges[2 * e]] = bd[edges[2 * e + 1]] = 1u;  // the same value from every writer
-    });
-    face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), edges, edge_faces, edge_status,
-                 edge_t, pos, segs, margin, bd, code, face_bary);
+    const Array<uint32_t> border = boundary_vertices(ex, st.topo, st.vertex_count);
+    face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(),
+                 st.topo.edge_faces.data(), edge_status, edge_t, pos, segs, margin, border.data(), code, face_bary);
     edge_cut_bits(ex, st.topo.edge_count, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(),
                   st.topo.face_edges.data(), code, edge_bits);
 }

@@ -335,8 +335,8 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
 
 // A node the cut bends through (a crossing snapped to it, the node not slid:
 // on a boundary, held in the face the knife ends or turns in, pinned, or
-// vetoed) takes the
-// crossings of its other edges that lie within kSlideSnap of it too: the
+// vetoed) takes the crossings of its other edges that lie within kSlideSnap
+// of it too: the
 // knife passes a hair from the node, and a CutPoint at a tenth of the edge
 // beside the bent path made a boundary edge that short and a sliver beside it
 // (the knife ending past a held node: 5.9 degrees on a grid in 7 strokes).

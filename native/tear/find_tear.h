@@ -10,6 +10,7 @@
 #include "exec/atomics.h"
 #include "remesh/knife.h"
 #include "solver/element_math.h"
+#include "topology/boundary_vertices.h"
 
 namespace tc {
 
@@ -203,16 +204,8 @@ template <class Ex>
 TearFace read_tear_face(Ex& ex, const ClothState& st, const uint32_t* face) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count;
-    Array<uint32_t> boundary(mem, V);
-    uint32_t* bd = boundary.data();
-    const uint32_t* edges = st.topo.edges.data();
-    const uint32_t* edge_faces = st.topo.edge_faces.data();
-    boundary.set_zero();
-    ex.for_each(st.topo.edge_count, [=] TC_HD(uint32_t e) {
-        if (edge_faces[2 * e + 1] != kNone) return;
-        bd[edges[2 * e]] = 1u;
-        bd[edges[2 * e + 1]] = 1u;
-    });
+    const Array<uint32_t> boundary = boundary_vertices(ex, st.topo, V);
+    const uint32_t* bd = boundary.data();
     Array<TearFace> found(mem, 1);
     TearFace* fo = found.data();
     const vec3* x = st.x.data();
