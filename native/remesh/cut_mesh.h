@@ -138,12 +138,15 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, slide);
     pos = rest_space ? c.snapped.rest.data() : c.snapped.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, snap, c.edge_status.data(), c.edge_t.data());
-    follow_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), pos, segs, cp.mean_edge);
+    Array<uint32_t> along_face(mem, F);
+    along_face.set_zero();
+    follow_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), pos, segs, cp.mean_edge,
+                      along_face.data());
     snap_beside_bent_nodes(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
     tips_onto_border(ex, st, pos, segs, 2.0f * cp.face_margin_used(), snap, c.edge_status.data(), c.edge_t.data());
     ex.stamp(kCutCrossings);
     codes_from_crossings(ex, st, c.edge_status.data(), c.edge_t.data(), pos, segs, cp.face_margin_used(),
-                         c.face_code.data(), c.face_bary.data(), c.edge_bits.data());
+                         along_face.data(), c.face_code.data(), c.face_bary.data(), c.edge_bits.data());
     return c;
 }
 

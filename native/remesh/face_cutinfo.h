@@ -5,13 +5,15 @@
 // two faces into the edge's cut bits.
 //
 // In:  #F by 3 faces, #F by 3 face edges, #E by 2 edges, #E by 2 edge faces, #E status from
-//      edge_crossings, #V positions, knife segments (tips, turns, rails).
+//      edge_crossings, #V positions, knife segments (tips, turns, rails), #V boundary flags,
+//      #F flags of the faces whose boundary edge the knife runs along (follow_boundaries; may be null).
 // Out: #F codes, #F by 3 barycentric coordinates of the face CutPoint.
 #pragma once
 
 #include "core/cloth_state.h"
 #include "core/math.h"
 #include "core/topology.h"
+#include "exec/atomics.h"
 #include "remesh/cut_codes.h"
 #include "remesh/segment_triangle.h"
 #include "topology/boundary_vertices.h"
@@ -143,8 +145,10 @@ TC_HD TC_INLINE KnifeInFace knife_in_face(const vec3 P[3], const SegmentsView& s
 // unless the stroke is fresh (below).
 // True if the crack ends at the port (then the face's code is the port's
 // with the AtPort bits).
+// reaches_border: the knife crosses the cloth's boundary somewhere other than
+// at this face's port, so the crack opens at that end whatever its length.
 TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const SegmentsView& segs, float margin,
-                                      bool port_on_border) {
+                                      bool port_on_border, bool reaches_border) {
     float lo = 0.0f, hi = 1.0f;
     for (int i = 0; i < 3; ++i) {
         const float d = k.ib[i] - fp.pb[i], need = margin - fp.pb[i];
@@ -153,9 +157,11 @@ TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const
         else if (need > 0.0f) hi = -1.0f;
     }
     // (at the end of a knife that goes on from a crack tip at its other end,
-    // or runs several edges long: a fresh crack of one edge would not open)
-    const bool other_end_at_tip =
-        segs.long_stroke || ((k.tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone);
+    // runs several edges long, or comes in over a boundary: a fresh crack of
+    // one edge inside the cloth would not open, one from a boundary opens as
+    // a notch)
+    const bool other_end_at_tip = segs.long_stroke || (reaches_border && !port_on_border) ||
+                                  ((k.tips & kFaceTipStart) ? segs.end_vertex != kNone : segs.start_vertex != kNone);
     // The port may be the tip: an edge CutPoint, or a node the knife passed
     // through (snapped) if the knife comes from no tip (a stroke going on from
     // a tip at a node would start off the knife there; and the vertex a knife
@@ -274,10 +280,28 @@ TC_HD TC_INLINE bool spur_near_its_node(const FacePorts& fp, const KnifeInFace& 
     return dot(d, d) < kSpurNearNode * kSpurNearNode * longest2;
 }
 
+// *flag = 1 if the knife crosses a boundary edge or passes through a boundary
+// node (edge statuses from edge_crossings, #V boundary flags); else as it was.
+template <class Ex>
+void knife_crosses_boundary(Ex& ex, const Topology& t, const uint32_t* status, const uint32_t* border_node,
+                            uint32_t* flag) {
+    const uint32_t* edges = t.edges.data();
+    const uint32_t* edge_faces = t.edge_faces.data();
+    ex.for_each(t.edge_count, [=] TC_HD(uint32_t e) {
+        const uint32_t s = status[e];
+        const bool on = s == kEdgeCutPoint ? edge_faces[2 * e + 1] == kNone
+                        : s == kEdgeSnapLo ? border_node[edges[2 * e]] != 0u
+                        : s == kEdgeSnapHi ? border_node[edges[2 * e + 1]] != 0u
+                                           : false;
+        if (on) atomic_or(flag, 1u);
+    });
+}
+
 template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
                   const uint32_t* edge_faces, const uint32_t* status, const float* param, const vec3* pos,
-                  SegmentsView segs, float margin, const uint32_t* border_node, uint32_t* codes, float* bary) {
+                  SegmentsView segs, float margin, const uint32_t* border_node, const uint32_t* knife_on_border,
+                  const uint32_t* along_face, uint32_t* codes, float* bary) {
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
@@ -296,7 +320,11 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
             }
             return on;
         };
-        if (fp.count == 1 && k.inner == 1 && k.tips && tip_ends_at_port(fp, k, segs, margin, port_on_border())) {
+        // (a tip beside a boundary edge the knife runs along ends at its
+        // port, bent onto the edge's node: the knife follows the boundary)
+        if (fp.count == 1 && k.inner == 1 && k.tips &&
+            ((along_face && along_face[f] && (fp.nodes & ~fp.forced) != 0u) ||
+             tip_ends_at_port(fp, k, segs, margin, port_on_border(), *knife_on_border != 0u))) {
             codes[f] = fp.cps | (fp.nodes << 4) | (k.tips << 2);  // the AtPort bits
             bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
             return;
@@ -380,11 +408,15 @@ void edge_cut_bits(Ex& ex, uint32_t E, const uint32_t* edges, const uint32_t* ed
 // positions the crossings were found on.
 template <class Ex>
 void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_status, const float* edge_t,
-                          const vec3* pos, SegmentsView segs, float margin, uint32_t* code, float* face_bary,
-                          uint32_t* edge_bits) {
+                          const vec3* pos, SegmentsView segs, float margin, const uint32_t* along_face,
+                          uint32_t* code, float* face_bary, uint32_t* edge_bits) {
     const Array<uint32_t> border = boundary_vertices(ex, st.topo, st.vertex_count);
+    Array<uint32_t> on_border(ex.memory(), 1);
+    on_border.set_zero();
+    knife_crosses_boundary(ex, st.topo, edge_status, border.data(), on_border.data());
     face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(),
-                 st.topo.edge_faces.data(), edge_status, edge_t, pos, segs, margin, border.data(), code, face_bary);
+                 st.topo.edge_faces.data(), edge_status, edge_t, pos, segs, margin, border.data(),
+                 on_border.data(), along_face, code, face_bary);
     edge_cut_bits(ex, st.topo.edge_count, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(),
                   st.topo.face_edges.data(), code, edge_bits);
 }

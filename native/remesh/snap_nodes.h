@@ -226,15 +226,18 @@ void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const floa
 // A knife runs along a boundary edge where it crosses the two other sides of
 // the edge's face within kAlongBoundary of a scale (the cloth's mean edge,
 // or the face's longest side if that is more) from the edge's line, or
-// through the edge's ends, or crosses one of them so and ends in the face
-// that near the edge; and runs within 20 degrees of the edge between the
-// two: a stroke turned back along the crack it just made, or drawn over an
-// earlier crack or a tear. The cloth between knife and boundary is then a
-// ribbon too thin to mesh (cut, it gave 0.3 degrees and crumbs, and most of
-// the faces below 10 degrees in a soak of wandering strokes and tears), so
-// those crossings bend onto the edge's nodes, and so does every other
+// through the edge's ends; or crosses one of them so and either ends in the
+// face that near the edge or comes in over the edge itself (closing on a
+// crack by its tip at a shallow angle); and runs within 20 degrees of the
+// edge between the two: a stroke turned back along the crack it just made,
+// or drawn over an earlier crack or a tear. The cloth between knife and
+// boundary is then a ribbon or a wedge too thin to mesh (cut, it gave 0.3
+// degrees and crumbs, and most of the faces below 10 degrees in a soak of
+// wandering strokes and tears), so those crossings bend onto the edge's
+// nodes (one over the edge onto its nearer end), and so does every other
 // crossing within kSlideSnap of them: the knife follows the boundary and
 // cuts nothing new, the boundary within kAlongBoundary of that scale of it.
+// A crack tip in such a face ends at its port (face_cutinfo).
 constexpr float kAlongBoundary = 0.15f;
 // ... and the knife there within this angle of the edge (sin^2 of 20 degrees).
 constexpr float kAlongSin2 = 0.117f;
@@ -244,10 +247,12 @@ constexpr float kAlongSin2 = 0.117f;
 // either side), unless the knife also crosses it farther on. pos: the
 // positions the crossings were found on; segs: the knife's inner segments
 // (where it ends in a face) and the vertices it starts and ends at (on the
-// knife, as a snapped node); mean_edge: CutParams::mean_edge.
+// knife, as a snapped node); mean_edge: CutParams::mean_edge. along_face:
+// #F, set to 1 for each face whose boundary edge the knife runs along (a
+// crack tip there ends at its port: the knife cuts nothing in the face).
 template <class Ex>
 void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param,
-                       const vec3* pos, SegmentsView segs, float mean_edge) {
+                       const vec3* pos, SegmentsView segs, float mean_edge, uint32_t* along_face) {
     const uint32_t start_vertex = segs.start_vertex, end_vertex = segs.end_vertex;
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
     Array<uint32_t> along(ex.memory(), V);  // #V: 1 where the knife runs along a boundary
@@ -299,10 +304,18 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
                 return;
             }
         }
+        bool over_edge = false;  // the knife comes in over the edge itself
         if (open >= 0) {
             const KnifeInFace kf = knife_in_face(P, segs);
-            q[open] = P[0] * kf.ib[0] + P[1] * kf.ib[1] + P[2] * kf.ib[2];
-            if (kf.inner != 1 || !kf.tips || !near_edge(q[open])) return;
+            if (kf.inner == 1 && kf.tips) {
+                q[open] = P[0] * kf.ib[0] + P[1] * kf.ib[1] + P[2] * kf.ib[2];
+                if (!near_edge(q[open])) return;
+            } else if (status[e] == kEdgeCutPoint) {
+                q[open] = lerp(a, a + d, param[e]);
+                over_edge = true;
+            } else {
+                return;
+            }
         }
         // and run along the edge, not across its line beside the face (a
         // knife crossing a crack by a short edge of it passes near both ends)
@@ -310,12 +323,14 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
         if (!(dot(w, w) > 0.0f) || !(dot(c, c) <= kAlongSin2 * dot(w, w) * dot(d, d))) return;
         al[edges[2 * e]] = 1u;  // the same value from every writer; read only by the pass below
         al[edges[2 * e + 1]] = 1u;
+        along_face[f] = 1u;
         // the crossings found near the edge bend onto its ends, however far
         // along their sides (an OR of the two faces' choices: any order)
         for (uint32_t s = 1; s <= 2; ++s) {
             const uint32_t side = fe[3 * f + (k + s) % 3], end = faces[3 * f + (k + 3 - s) % 3];
             if (status[side] == kEdgeCutPoint) atomic_or(on + side, edges[2 * side] == end ? 1u : 2u);
         }
+        if (over_edge) atomic_or(on + e, 3u);  // onto its nearer end
     });
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         const uint32_t lo = edges[2 * e], hi = edges[2 * e + 1];
@@ -324,9 +339,9 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
             if (status[e] != away) status[e] = moved[lo] ? kEdgeSnapLo : kEdgeSnapHi;
             return;
         }
-        if (status[e] != kEdgeCutPoint || ef[2 * e + 1] == kNone) return;
-        const float t = param[e];
         const uint32_t o = on[e];
+        if (status[e] != kEdgeCutPoint || (ef[2 * e + 1] == kNone && o == 0u)) return;
+        const float t = param[e];
         if (o == 3u) status[e] = t <= 0.5f ? kEdgeSnapLo : kEdgeSnapHi;
         else if (o == 1u || (o == 0u && al[lo] && t < kSlideSnap)) status[e] = kEdgeSnapLo;
         else if (o == 2u || (o == 0u && al[hi] && t > 1.0f - kSlideSnap)) status[e] = kEdgeSnapHi;

@@ -87,12 +87,14 @@ def test_a_drag_that_turns_back_along_its_cut_follows_it(ctx, scenes_dir):
     assert areas.sum() == pytest.approx(1.0, rel=1e-4)
 
 
-@pytest.mark.xfail(strict=True, reason="where the drag goes on past the crack's tip a hair off it, the cut bends "
-                   "through the tip and closes a crumb of 0.03 faces; the stroke entering over the side border "
-                   "leaves an 8 degree face (docs/cutting.md, Known limits)")
 def test_a_drag_that_turns_back_along_its_cut_leaves_no_crumb_and_no_sliver(ctx, scenes_dir):
+    # its first stroke in over the side border ends at the node it passes (it
+    # left 7.98 degrees); the way back starts a hair beside the crack and
+    # follows it; the way out again closes on the crack by its tip at a
+    # shallow angle and cuts on from the tip (a crumb of 0.03 faces before)
     cloth, own, smallest, pieces = _drag_out_and_back(ctx, scenes_dir)
     assert cloth.piece_count() == 2
+    assert tcutil.piece_areas(cloth).min() > 0.4
     assert smallest >= min(10.0, own)
 
 
