@@ -224,9 +224,11 @@ TEST(CutQuality, AKnifePassingACrackTipByAHairCutsThroughToIt) {
 // a wedge as sharp as that angle, so the knife follows the crack onto the
 // tip and cuts on from it (the drag of test_strokes.py, on its way out
 // again past the tip, left a 9.9 degree wedge and before that a crumb).
-// Where it stands: two of the 36 cases here keep 9.41 and 9.97 degrees, and
-// on the jittered grid (left out) 4 of its 12 stay one piece, where the tip
-// node slides onto the knife (docs/cutting.md, Known limits).
+// Where it stands: two of the 36 cases here keep 9.41 and 9.97 degrees. The
+// jittered grid is left out: there the first crack runs along an edge and
+// ends at its near node, 0.035 short of x = 0.5, so the second knife passes
+// its real tip 0.15 edges off and 4 of its 12 cases stay one piece
+// (docs/cutting.md, Known limits).
 TEST(CutQuality, AKnifeClosingOnACrackByItsTipCutsOnFromTheTip) {
     for (const Mesh& x : quality_meshes()) {
         if (x.name == "grid 24x24 jittered") continue;
