@@ -143,7 +143,8 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     follow_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), pos, segs, cp.mean_edge,
                       along_face.data());
     snap_beside_bent_nodes(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
-    tips_onto_border(ex, st, pos, segs, 2.0f * cp.face_margin_used(), snap, c.edge_status.data(), c.edge_t.data());
+    tips_onto_border(ex, st, pos, segs, 2.0f * cp.face_margin_used(), snap, along_face.data(), c.edge_status.data(),
+                     c.edge_t.data());
     ex.stamp(kCutCrossings);
     codes_from_crossings(ex, st, c.edge_status.data(), c.edge_t.data(), pos, segs, cp.face_margin_used(),
                          along_face.data(), c.face_code.data(), c.face_bary.data(), c.edge_bits.data());

@@ -9,10 +9,15 @@
 // gets a crossing at the tip's nearest point (a node within `snap` of it:
 // through the node), which moves the boundary off the knife by less than
 // `margin` of the face's height. Only a face holds a border side, so no two
-// threads write one edge.
+// threads write one edge. A face whose boundary edge the knife runs along
+// (follow_boundaries) keeps its tip where its port is a node the knife bent
+// onto, since face_cutinfo ends the tip at that port: taken
+// through to that edge, a stroke run a tenth of an edge beside a crack cut
+// a one-face crumb out at its end (cloth_9022).
 //
 // In:  #F by 3 faces, #F by 3 face edges, #E by 2 edges, #E by 2 edge faces,
-//      #V positions, knife segments. In/out: #E status and parameter.
+//      #V positions, knife segments, #F along-a-boundary flags.
+// In/out: #E status and parameter.
 #pragma once
 
 #include "core/cloth_state.h"
@@ -24,7 +29,7 @@ namespace tc {
 
 template <class Ex>
 void tips_onto_border(Ex& ex, const ClothState& st, const vec3* pos, SegmentsView segs, float margin, float snap,
-                      uint32_t* status, float* param) {
+                      const uint32_t* along_face, uint32_t* status, float* param) {
     if (segs.count == 0) return;
     const uint32_t* faces = st.faces.data();
     const uint32_t* face_edges = st.topo.face_edges.data();
@@ -35,6 +40,7 @@ void tips_onto_border(Ex& ex, const ClothState& st, const vec3* pos, SegmentsVie
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
         const KnifeInFace k = knife_in_face(fp.P, segs);
         if (fp.count != 1 || k.inner != 1 || !k.tips) return;
+        if (along_face[f] && (fp.nodes & ~fp.forced) != 0u) return;  // as face_cutinfo ends it
         // side s joins corners s + 1 and s + 2: the tip's weight on corner s
         // is its distance from that side over the face's height there
         uint32_t best = 3;
