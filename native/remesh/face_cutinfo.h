@@ -280,6 +280,14 @@ TC_HD TC_INLINE bool spur_near_its_node(const FacePorts& fp, const KnifeInFace& 
     return dot(d, d) < kSpurNearNode * kSpurNearNode * longest2;
 }
 
+// True if a one-port tip face lies beside a boundary edge the knife runs
+// along (along_face, from follow_boundaries; may be null) and its port is a
+// node the knife was bent onto: the tip ends there, the knife cutting nothing
+// in the face. tips_onto_border leaves such a tip where it is.
+TC_HD TC_INLINE bool tip_beside_followed_boundary(const FacePorts& fp, const uint32_t* along_face, uint32_t f) {
+    return along_face && along_face[f] && (fp.nodes & ~fp.forced) != 0u;
+}
+
 // *flag = 1 if the knife crosses a boundary edge or passes through a boundary
 // node (edge statuses from edge_crossings, #V boundary flags); else as it was.
 template <class Ex>
@@ -320,10 +328,8 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
             }
             return on;
         };
-        // (a tip beside a boundary edge the knife runs along ends at its
-        // port, bent onto the edge's node: the knife follows the boundary)
         if (fp.count == 1 && k.inner == 1 && k.tips &&
-            ((along_face && along_face[f] && (fp.nodes & ~fp.forced) != 0u) ||
+            (tip_beside_followed_boundary(fp, along_face, f) ||
              tip_ends_at_port(fp, k, segs, margin, port_on_border(), *knife_on_border != 0u))) {
             codes[f] = fp.cps | (fp.nodes << 4) | (k.tips << 2);  // the AtPort bits
             bary[3 * f] = bary[3 * f + 1] = bary[3 * f + 2] = 0.0f;
@@ -413,7 +419,8 @@ void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_sta
     const Array<uint32_t> border = boundary_vertices(ex, st.topo, st.vertex_count);
     Array<uint32_t> on_border(ex.memory(), 1);
     on_border.set_zero();
-    knife_crosses_boundary(ex, st.topo, edge_status, border.data(), on_border.data());
+    // (read only for a knife's crack tips: the melt isoline has none)
+    if (segs.count > 0) knife_crosses_boundary(ex, st.topo, edge_status, border.data(), on_border.data());
     face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(),
                  st.topo.edge_faces.data(), edge_status, edge_t, pos, segs, margin, border.data(),
                  on_border.data(), along_face, code, face_bary);

@@ -40,7 +40,7 @@ void tips_onto_border(Ex& ex, const ClothState& st, const vec3* pos, SegmentsVie
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
         const KnifeInFace k = knife_in_face(fp.P, segs);
         if (fp.count != 1 || k.inner != 1 || !k.tips) return;
-        if (along_face[f] && (fp.nodes & ~fp.forced) != 0u) return;  // as face_cutinfo ends it
+        if (tip_beside_followed_boundary(fp, along_face, f)) return;  // face_cutinfo ends it at its port
         // side s joins corners s + 1 and s + 2: the tip's weight on corner s
         // is its distance from that side over the face's height there
         uint32_t best = 3;
