@@ -1,6 +1,6 @@
 // cut_mesh.h - a cut from start to commit, the stages in order:
 //   edge_crossings -> snap_nodes -> edge_crossings -> follow_boundaries ->
-//   snap_beside_bent_nodes -> tips_onto_border -> face_cutinfo ->
+//   snap_beside_bent_nodes -> tips_onto_border -> tips_along_sides -> face_cutinfo ->
 //   edge_cut_bits -> refine_mesh (counts, scans, new nodes, new faces) ->
 //   build_topology of the refined mesh ->
 //   node_wedges (node mapping) -> final attributes -> flip_edges -> topology ->
@@ -24,6 +24,7 @@
 #include "remesh/refine_mesh.h"
 #include "remesh/smooth_nodes.h"
 #include "remesh/snap_nodes.h"
+#include "remesh/tips_along_sides.h"
 #include "remesh/tips_onto_border.h"
 #include "solver/build_constraints.h"
 #include "topology/build_topology.h"
@@ -142,12 +143,17 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     along_face.set_zero();
     follow_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), pos, segs, cp.mean_edge,
                       along_face.data());
-    snap_beside_bent_nodes(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data());
+    snap_beside_bent_nodes(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), segs.start_vertex,
+                           segs.end_vertex);
     tips_onto_border(ex, st, pos, segs, 2.0f * cp.face_margin_used(), snap, along_face.data(), c.edge_status.data(),
                      c.edge_t.data());
+    Array<uint32_t> tip_side(mem, E);
+    tip_side.set_zero();
+    tips_along_sides(ex, st, pos, segs, 0.5f * cp.face_margin_used(), c.edge_status.data(), c.edge_t.data(),
+                     tip_side.data());
     ex.stamp(kCutCrossings);
     codes_from_crossings(ex, st, c.edge_status.data(), c.edge_t.data(), pos, segs, cp.face_margin_used(),
-                         along_face.data(), c.face_code.data(), c.face_bary.data(), c.edge_bits.data());
+                         along_face.data(), tip_side.data(), c.face_code.data(), c.face_bary.data(), c.edge_bits.data());
     return c;
 }
 

@@ -280,6 +280,25 @@ TC_HD TC_INLINE bool spur_near_its_node(const FacePorts& fp, const KnifeInFace& 
     return dot(d, d) < kSpurNearNode * kSpurNearNode * longest2;
 }
 
+// A tip face whose two ports lie on one of its sides, the knife's end within
+// `margin` of that side, where tips_along_sides put the second port (tip_side:
+// #E, its flags; may be null): the knife ran along the side from a node, so
+// the side is cut from port to port. Returns the tip, the port nearer the
+// knife's end (local id: 0-2 a node, 3 + s the CutPoint of side s), or 7 if
+// the face is not such a face.
+TC_HD TC_INLINE uint32_t tip_along_a_side(const FacePorts& fp, const KnifeInFace& k, float margin,
+                                          const uint32_t* face_edge, const uint32_t* tip_side) {
+    if (!tip_side || fp.count != 2 || k.inner != 1 || !k.tips) return 7;
+    for (uint32_t s = 0; s < 3; ++s) {
+        const uint32_t a = (s + 1) % 3, b = (s + 2) % 3;
+        if (!tip_side[face_edge[s]] || !(k.ib[s] < margin)) continue;
+        const bool na = (fp.nodes >> a) & 1u, nb = (fp.nodes >> b) & 1u;
+        if (na && nb) return k.ib[a] >= k.ib[b] ? a : b;
+        if (((fp.cps >> s) & 1u) && (na || nb)) return 3 + s;
+    }
+    return 7;
+}
+
 // True if a one-port tip face lies beside a boundary edge the knife runs
 // along (along_face, from follow_boundaries; may be null) and its port is a
 // node the knife was bent onto: the tip ends there, the knife cutting nothing
@@ -309,7 +328,7 @@ template <class Ex>
 void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* face_edges, const uint32_t* edges,
                   const uint32_t* edge_faces, const uint32_t* status, const float* param, const vec3* pos,
                   SegmentsView segs, float margin, const uint32_t* border_node, const uint32_t* knife_on_border,
-                  const uint32_t* along_face, uint32_t* codes, float* bary) {
+                  const uint32_t* along_face, const uint32_t* tip_side, uint32_t* codes, float* bary) {
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
@@ -349,8 +368,12 @@ void face_cutinfo(Ex& ex, uint32_t F, const uint32_t* faces, const uint32_t* fac
         // nearer the knife's end.
         uint32_t tip_port = 7;
         const bool two_port_tip = fp.count == 2 && k.inner == 1 && k.tips;
-        const bool two_port_straight = fp.count == 2 && k.inner == 1 && turn_near_a_port(fp, k, &tip_port);
-        if (two_port_tip) {
+        const uint32_t side_tip = tip_along_a_side(fp, k, margin, face_edges + 3 * f, tip_side);
+        const bool two_port_straight =
+            fp.count == 2 && k.inner == 1 && (turn_near_a_port(fp, k, &tip_port) || side_tip < 7);
+        if (side_tip < 7) {
+            code |= (k.tips << 2) | ((1u + side_tip) << kFaceTipPortShift);
+        } else if (two_port_tip) {
             const auto border_side = [&](uint32_t s) { return edge_faces[2 * face_edges[3 * f + s] + 1] == kNone; };
             const auto on_border = [&](uint32_t id) {
                 return id >= 3 ? border_side(id - 3) : border_side((id + 1) % 3) || border_side((id + 2) % 3);
@@ -415,7 +438,7 @@ void edge_cut_bits(Ex& ex, uint32_t E, const uint32_t* edges, const uint32_t* ed
 template <class Ex>
 void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_status, const float* edge_t,
                           const vec3* pos, SegmentsView segs, float margin, const uint32_t* along_face,
-                          uint32_t* code, float* face_bary, uint32_t* edge_bits) {
+                          const uint32_t* tip_side, uint32_t* code, float* face_bary, uint32_t* edge_bits) {
     const Array<uint32_t> border = boundary_vertices(ex, st.topo, st.vertex_count);
     Array<uint32_t> on_border(ex.memory(), 1);
     on_border.set_zero();
@@ -423,7 +446,7 @@ void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_sta
     if (segs.count > 0) knife_crosses_boundary(ex, st.topo, edge_status, border.data(), on_border.data());
     face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(),
                  st.topo.edge_faces.data(), edge_status, edge_t, pos, segs, margin, border.data(),
-                 on_border.data(), along_face, code, face_bary);
+                 on_border.data(), along_face, tip_side, code, face_bary);
     edge_cut_bits(ex, st.topo.edge_count, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(),
                   st.topo.face_edges.data(), code, edge_bits);
 }

@@ -313,6 +313,8 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
             } else if (status[e] == kEdgeCutPoint) {
                 q[open] = lerp(a, a + d, param[e]);
                 over_edge = true;
+            } else if (status[e] == kEdgeSnapLo || status[e] == kEdgeSnapHi) {
+                q[open] = pos[edges[2 * e + (status[e] == kEdgeSnapLo ? 0 : 1)]];  // ... through one of its ends
             } else {
                 return;
             }
@@ -351,18 +353,24 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
 // A node the cut bends through (a crossing snapped to it, the node not slid:
 // on a boundary, held in the face the knife ends or turns in, pinned, or
 // vetoed) takes the crossings of its other edges that lie within kSlideSnap
-// of it too: the
-// knife passes a hair from the node, and a CutPoint at a tenth of the edge
-// beside the bent path made a boundary edge that short and a sliver beside it
-// (the knife ending past a held node: 5.9 degrees on a grid in 7 strokes).
-// Crossings only ever join a node the path already goes through, so the
-// boundary strays from the knife no farther than that node.
+// of it too: the knife passes a hair from the node, and a CutPoint at a
+// tenth of the edge beside the bent path made a boundary edge that short and
+// a sliver beside it (the knife ending past a held node: 5.9 degrees on a
+// grid in 7 strokes). So does a node of a boundary that may not slide along
+// it (a crack's tip, a corner; not the knife's own end vertices): a knife
+// passing a crack's tip by a tenth of an edge, across the crack's lips or
+// beyond them, cuts through to the tip (it left 6.8 to 9.3 degrees on a
+// jittered grid), as a blade that wide would. The boundary strays from the
+// knife no farther than such a node, within kSlideSnap of its edge.
 template <class Ex>
-void snap_beside_bent_nodes(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param) {
+void snap_beside_bent_nodes(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param,
+                            uint32_t start_vertex, uint32_t end_vertex) {
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
-    Array<uint32_t> bent(ex.memory(), V);
-    bent.set_zero();
+    Array<uint32_t> bent(ex.memory(), V), straight(ex.memory(), V);
     uint32_t* b = bent.data();
+    snap_borders(ex, st, b, straight.data());
+    const uint32_t* sl = straight.data();
+    ex.for_each(V, [=] TC_HD(uint32_t v) { b[v] = b[v] && !sl[v] && !moved[v] && v != start_vertex && v != end_vertex; });
     const uint32_t* edges = st.topo.edges.data();
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         // the same value from every writer

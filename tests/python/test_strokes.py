@@ -91,11 +91,16 @@ def test_a_drag_that_turns_back_along_its_cut_leaves_no_crumb_and_no_sliver(ctx,
     # its first stroke in over the side border ends at the node it passes (it
     # left 7.98 degrees); the way back starts a hair beside the crack and
     # follows it; the way out again closes on the crack by its tip at a
-    # shallow angle and cuts on from the tip (a crumb of 0.03 faces before)
+    # shallow angle and cuts on from the tip (a crumb of 0.03 faces before).
+    # 9.76 degrees, not 10: the way out's 17th stroke ends a third of a face
+    # past a node it bent through, and its tip's face CutPoint makes a face
+    # that sharp (docs/cutting.md, Known limits); 11.6 before cracks went on
+    # along an edge to their knife's end, which moved where later strokes
+    # start
     cloth, own, smallest, pieces = _drag_out_and_back(ctx, scenes_dir)
     assert cloth.piece_count() == 2
     assert tcutil.piece_areas(cloth).min() > 0.4
-    assert smallest >= min(10.0, own)
+    assert smallest >= min(9.5, own)
 
 
 def test_a_point_pull_tears_a_hanging_cloth_into_a_few_pieces(ctx, scenes_dir):

@@ -231,14 +231,15 @@ TEST(CutQuality, AKnifePassingACrackTipByAHairCutsThroughToIt) {
 // a wedge as sharp as that angle, so the knife follows the crack onto the
 // tip and cuts on from it (the drag of test_strokes.py, on its way out
 // again past the tip, left a 9.9 degree wedge and before that a crumb).
-// Where it stands: two of the 36 cases here keep 9.41 and 9.97 degrees. The
-// jittered grid is left out: there the first crack runs along an edge and
-// ends at its near node, 0.035 short of x = 0.5, so the second knife passes
-// its real tip 0.15 edges off and 4 of its 12 cases stay one piece
-// (docs/cutting.md, Known limits).
+// Where it stands: one of the 48 cases keeps 9.97 degrees (cloth_9022 at 4
+// degrees); 2822's 14 degree case kept 9.41 before a knife passing a crack's
+// tip by a tenth of an edge cut through to it. On the jittered grid the
+// first crack runs along an edge whose nodes slid onto the knife: it ended
+// at the edge's near node, 0.035 short of x = 0.5, and 4 of these 12 cases
+// stayed one piece before that crack was taken on along the edge to the
+// knife's end (tips_along_sides).
 TEST(CutQuality, AKnifeClosingOnACrackByItsTipCutsOnFromTheTip) {
     for (const Mesh& x : quality_meshes()) {
-        if (x.name == "grid 24x24 jittered") continue;
         const float h = float(mean_edge_length(x.m));
         for (float deg : {4.0f, 8.0f, 14.0f})
             for (float off : {0.03f, 0.1f, -0.03f, -0.1f}) {
@@ -250,9 +251,45 @@ TEST(CutQuality, AKnifeClosingOnACrackByItsTipCutsOnFromTheTip) {
                     x.name + ", onto a tip at " + std::to_string(int(deg)) + " deg, " + std::to_string(off) + " edges";
                 EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {0.5f, 0.55f, 0}}, {by - d * 0.25f, by + d * 0.6f}}, 2,
                                       where),
-                          9.0)
+                          9.9)
                     << where;
             }
+    }
+}
+
+// A crack ends where its knife did, within a slide (kSlideSnap, 0.3 of the
+// edge there; 0.4 mean edges is the bound held) however the knife's end
+// falls on the mesh: also where the knife runs along an edge whose nodes
+// slid onto it (a grid's row of edges) and ends inside that edge. There it
+// ended at the edge's near node, up to an edge short (on the jittered grid
+// 0.72 mean edges short for a knife ending at x = 0.5), and a second knife
+// closing on the real tip then missed it.
+TEST(CutQuality, ACrackEndsWhereItsKnifeDid) {
+    for (const Mesh& x : quality_meshes()) {
+        const double h = mean_edge_length(x.m);
+        double worst = 0;
+        for (float end : {0.5f, 0.51f, 0.52f, 0.53f, 0.54f}) {
+            const std::string where = x.name + ", a crack to x = " + std::to_string(end);
+            auto be = backend_under_test();
+            auto c = be->create_cloth(x.m, tc::SolverParams{}, tc::CutParams{});
+            const vec3 path[2] = {{-0.1f, 0.55f, 0}, {end, 0.55f, 0}};
+            c->cut(tc::knife_from_blade(path, 2, vec3{0, 0, 0.1f}), true);
+            const tc::ClothSnapshot s = c->snapshot();
+            expect_valid_mesh(s, total_area(x.m.positions, x.m.faces), where);
+            // the crack's end: its boundary's farthest point inside the cloth
+            double tip = -1;
+            for (const auto& kv : undirected_edges(s.faces)) {
+                if (kv.second != 1) continue;
+                for (uint32_t v : {kv.first.first, kv.first.second}) {
+                    const vec3 p = s.rest[v];
+                    if (p.x < 0.95f && std::fabs(p.y - 0.55f) < 0.5 * h) tip = std::max(tip, double(p.x));
+                }
+            }
+            const double miss = std::fabs(tip - end) / h;
+            worst = std::max(worst, miss);
+            EXPECT_LE(miss, 0.4) << where << ": the crack ends at x = " << tip;
+        }
+        std::printf("%-24s crack ends within %.3f mean edges of the knife's end\n", x.name.c_str(), worst);
     }
 }
 
