@@ -218,7 +218,8 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     ex.stamp(kCutBegin);
     const InnerSegments inner = knife_inner_segments(knife);
     const KnifeArrays k = upload_knife(ex, knife, inner);
-    const SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q);
+    SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q);
+    segs.graze = kAlongBoundary * cp.mean_edge;  // the reach within which a knife runs along a boundary
     Crossings c = find_crossings(ex, st, knife, k, segs, rest_space, cp, slide);
     ex.stamp(kCutInfo);
     // the new sizes and the faces cut (the count a cut reports), in one read

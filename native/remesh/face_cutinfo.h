@@ -29,6 +29,9 @@ struct SegmentsView {
     uint32_t start_line = kNone, end_line = kNone;
     uint32_t start_vertex = kNone, end_vertex = kNone;
     bool long_stroke = false;  // Knife::long_stroke
+    // A fresh stroke's tip this near (world or rest units) to a boundary
+    // node it passed through grazes the boundary there (0: the rule is off)
+    float graze = 0.0f;
     // At each of those vertices, the normal of the knife's surface there and
     // the way along the knife from the vertex: the vertex is a port of the
     // face the knife leaves it through (or reaches it from), and of no other.
@@ -177,7 +180,20 @@ TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const
     const bool port_may_end = other_end_at_tip && (fp.cps != 0u || node_may_end);
     float gap2 = 0.0f;
     for (int i = 0; i < 3; ++i) gap2 += (k.ib[i] - fp.pb[i]) * (k.ib[i] - fp.pb[i]) * hi * hi;
-    if (port_may_end && (!(lo <= hi) || ((fp.cps != 0u || fresh) && gap2 < kTipNearPort * kTipNearPort))) return true;
+    // A fresh stroke whose tip lies within segs.graze of the boundary node
+    // that is its face's port (a stroke started a tenth of an edge beside a
+    // crack, by a node of the crack's lip) ends there too, however small
+    // the face: its CutPoint made a notch from the node to the tip, a
+    // quarter of an edge long on a regular grid, in a stroke that otherwise
+    // follows the crack.
+    bool near_node = false;
+    if (fp.nodes != 0u && fp.cps == 0u && segs.graze > 0.0f) {
+        const vec3 tip = fp.P[0] * k.ib[0] + fp.P[1] * k.ib[1] + fp.P[2] * k.ib[2], d = tip - fp.P[bit_index3(fp.nodes)];
+        near_node = dot(d, d) < segs.graze * segs.graze;
+    }
+    if (port_may_end && (!(lo <= hi) || ((fp.cps != 0u || fresh) && gap2 < kTipNearPort * kTipNearPort) ||
+                         (fresh && port_on_border && near_node)))
+        return true;
     // A fresh stroke that only grazes a boundary (it ends, or starts, within
     // kTipNearPort of where it crossed a border side or of a boundary node
     // it passed through, or on it) cuts nothing there: its CutPoint, so near
@@ -186,7 +202,7 @@ TC_HD TC_INLINE bool tip_ends_at_port(const FacePorts& fp, KnifeInFace& k, const
     // (Cloth::cut), so a drag that enters a hair at a time still cuts, once
     // it is a quarter of a face in. (At a port inside the cloth the one-port
     // crack is kept: the crack a loop closes onto starts so.)
-    if (fresh && !other_end_at_tip && port_on_border && (!(lo <= hi) || gap2 < kTipNearPort * kTipNearPort))
+    if (fresh && !other_end_at_tip && port_on_border && (!(lo <= hi) || gap2 < kTipNearPort * kTipNearPort || near_node))
         return true;
     if (lo <= hi)
         for (int i = 0; i < 3; ++i) k.ib[i] = fp.pb[i] + (k.ib[i] - fp.pb[i]) * hi;

@@ -184,20 +184,19 @@ TEST(CutQuality, AKnifeRunBesideACrackCutsNoRibbon) {
             const float y = 0.55f + off * h;
             const std::string at = std::to_string(off) + " edges off";
             // across the whole cloth, then beside it over its middle; the
-            // second stroke adds no boundary: it follows the crack. At a
-            // tenth of an edge, near the reach of "along", the regular grid's
-            // stroke still cuts a notch of a quarter edge at its end, so
-            // there only the pieces and angles are held (a stroke's tips,
+            // second stroke adds no boundary: it follows the crack. (At a
+            // tenth of an edge, near the reach of "along", a stroke's tips,
             // taken through to the crack beside them, cut a one-face crumb
-            // out of cloth_9022 there before they were left to end at their
-            // port)
+            // out of cloth_9022 before they were left to end at their port,
+            // and the regular grid's stroke cut a notch a quarter of an edge
+            // long at its start, from the lip's node beside it, before a
+            // fresh tip that near a boundary node ended there.)
             std::vector<double> b;
             EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {1.1f, 0.55f, 0}}, {{0.2f, y, 0}, {0.8f, y, 0}}}, 2,
                                   x.name + ", beside a crack, " + at, nullptr, &b),
                       10.0)
                 << x.name << " " << at;
-            if (std::fabs(off) < 0.075f)
-                EXPECT_NEAR(b[1], b[0], 1e-5 * b[0]) << x.name << " " << at << ": the stroke beside the crack cut";
+            EXPECT_NEAR(b[1], b[0], 1e-5 * b[0]) << x.name << " " << at << ": the stroke beside the crack cut";
             // a crack that ends inside, and the next stroke back along it
             b.clear();
             EXPECT_GE(cut_strokes(x.m, {{{-0.1f, 0.55f, 0}, {0.6f, 0.55f, 0}}, {{0.6f, 0.55f, 0}, {0.25f, y, 0}}}, 1,
