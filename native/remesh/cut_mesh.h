@@ -109,7 +109,7 @@ struct Crossings {
     Array<uint32_t> edge_status, edge_bits, face_code;
     Array<float> edge_t, face_bary;
     VertexAttributes snapped;
-    Array<uint32_t> moved;
+    Array<uint32_t> moved, border_corner;
     CutInfo info() const {
         return CutInfo{edge_status.data(), edge_t.data(), edge_bits.data(), face_code.data(), face_bary.data()};
     }
@@ -136,15 +136,15 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     const vec3* pos = rest_space ? st.rest.data() : st.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, maxf(snap, kSlideSnap), c.edge_status.data(),
                    c.edge_t.data());
-    snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, slide);
+    snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, c.border_corner, slide);
     pos = rest_space ? c.snapped.rest.data() : c.snapped.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, snap, c.edge_status.data(), c.edge_t.data());
     Array<uint32_t> along_face(mem, F);
     along_face.set_zero();
     follow_boundaries(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), pos, segs, cp.mean_edge,
                       along_face.data());
-    snap_beside_bent_nodes(ex, st, c.moved.data(), c.edge_status.data(), c.edge_t.data(), segs.start_vertex,
-                           segs.end_vertex);
+    snap_beside_bent_nodes(ex, st, c.moved.data(), c.border_corner.data(), c.edge_status.data(), c.edge_t.data(),
+                           segs.start_vertex, segs.end_vertex);
     tips_onto_border(ex, st, pos, segs, 2.0f * cp.face_margin_used(), snap, along_face.data(), c.edge_status.data(),
                      c.edge_t.data());
     Array<uint32_t> tip_side(mem, E);

@@ -169,19 +169,28 @@ TC_HD TC_INLINE void veto_bad_slide(const SnapView& q, uint32_t v) {
     }
 }
 
+// border_corner (out, #V): 1 for a node of a boundary that may not slide
+// along it (a crack's tip, a corner), for snap_beside_bent_nodes.
 template <class Ex>
 void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const float* param, SegmentsView segs,
-                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, bool slide = true) {
+                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, Array<uint32_t>& border_corner,
+                bool slide = true) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count;
     Array<float> want(mem, V);
     Array<uint32_t> along(mem, V), wins(mem, V), border(mem, V), may_slide(mem, V);
     moves = Array<uint32_t>(mem, V);
     moves.set_zero();
+    border_corner = Array<uint32_t>(mem, V);
     // the snapped attributes, updated round by round
     out.allocate(mem, V);
     out.copy_prefix_from(st, V);
     snap_borders(ex, st, border.data(), may_slide.data());
+    {
+        const uint32_t *bo = border.data(), *sl = may_slide.data();
+        uint32_t* fixed = border_corner.data();
+        ex.for_each(V, [=] TC_HD(uint32_t v) { fixed[v] = bo[v] && !sl[v]; });
+    }
     hold_nodes_where_the_knife_turns(ex, st, segs, pos, may_slide.data());
     const SnapView q{st.topo.corner_offsets.data(),
                      st.topo.corners.data(),
@@ -362,15 +371,16 @@ void follow_boundaries(Ex& ex, const ClothState& st, const uint32_t* moved, uint
 // beyond them, cuts through to the tip (it left 6.8 to 9.3 degrees on a
 // jittered grid), as a blade that wide would. The boundary strays from the
 // knife no farther than such a node, within kSlideSnap of its edge.
+// border_corner: #V, from snap_nodes.
 template <class Ex>
-void snap_beside_bent_nodes(Ex& ex, const ClothState& st, const uint32_t* moved, uint32_t* status, const float* param,
-                            uint32_t start_vertex, uint32_t end_vertex) {
+void snap_beside_bent_nodes(Ex& ex, const ClothState& st, const uint32_t* moved, const uint32_t* border_corner,
+                            uint32_t* status, const float* param, uint32_t start_vertex, uint32_t end_vertex) {
     const uint32_t V = st.vertex_count, E = st.topo.edge_count;
-    Array<uint32_t> bent(ex.memory(), V), straight(ex.memory(), V);
+    Array<uint32_t> bent(ex.memory(), V);
     uint32_t* b = bent.data();
-    snap_borders(ex, st, b, straight.data());
-    const uint32_t* sl = straight.data();
-    ex.for_each(V, [=] TC_HD(uint32_t v) { b[v] = b[v] && !sl[v] && !moved[v] && v != start_vertex && v != end_vertex; });
+    ex.for_each(V, [=] TC_HD(uint32_t v) {
+        b[v] = border_corner[v] && !moved[v] && v != start_vertex && v != end_vertex;
+    });
     const uint32_t* edges = st.topo.edges.data();
     ex.for_each(E, [=] TC_HD(uint32_t e) {
         // the same value from every writer
