@@ -63,7 +63,7 @@ ClothState melt(Ex& ex, const ClothState& st, const SolverParams& sp, const CutP
         status[e] = isoline_crossing(T[edges[2 * e]], T[edges[2 * e + 1]], tm, snap, t);
         param[e] = t;
     });
-    codes_from_crossings(ex, st, status, param, st.rest.data(), SegmentsView{nullptr, nullptr, 0}, margin, nullptr,
+    codes_from_crossings(ex, st, status, param, st.rest.data(), SegmentsView{}, margin, nullptr,
                          nullptr, code.data(), face_bary.data(), edge_bits.data());
     const CutInfo ci{status, param, edge_bits.data(), code.data(), face_bary.data()};
     RefinedMesh rm = refine_mesh(ex, st, ci, refine_offsets(ex, st, ci), nullptr, nullptr, cp.face_limit(),

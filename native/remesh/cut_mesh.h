@@ -47,12 +47,15 @@ struct CutResult {
 // knife cut something, with the final vertices at the knife's start and end
 // where those lie inside the cloth (kNone elsewhere, and at an end the knife
 // was given as a vertex): the crack tips a later stroke goes on from.
-// The inner segments (in the backend's memory at p, q) and the vertices the
-// knife starts and ends at, with the knife's surface there.
-inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inner, const vec3* p, const vec3* q) {
+// The inner segments (in the backend's memory at p, q, their boxes at
+// boxes) and the vertices the knife starts and ends at, with the knife's
+// surface there.
+inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inner, const vec3* p, const vec3* q,
+                                        const vec3* boxes) {
     SegmentsView v;
     v.p = p;
     v.q = q;
+    v.boxes = KnifeBoxes{boxes};
     v.count = static_cast<uint32_t>(inner.p.size());
     v.start_line = inner.start_line;
     v.end_line = inner.end_line;
@@ -81,10 +84,11 @@ void flag_degenerate_faces(Ex& ex, uint32_t F, const uint32_t* faces, const vec3
 }
 
 // The knife in the backend's memory, in one upload: ribbon a, ribbon b,
-// inner segments p, q.
+// inner segments p, q, and the boxes of the quads and of the segments
+// (knife_boxes.h).
 struct KnifeArrays {
     Array<vec3> packed;
-    const vec3 *a, *b, *p, *q;
+    const vec3 *a, *b, *p, *q, *quad_boxes, *segment_boxes;
 };
 template <class Ex>
 KnifeArrays upload_knife(Ex& ex, const Knife& knife, const InnerSegments& inner) {
@@ -92,12 +96,25 @@ KnifeArrays upload_knife(Ex& ex, const Knife& knife, const InnerSegments& inner)
     packed.insert(packed.end(), knife.b.begin(), knife.b.end());
     packed.insert(packed.end(), inner.p.begin(), inner.p.end());
     packed.insert(packed.end(), inner.q.begin(), inner.q.end());
+    const size_t quad_boxes = packed.size();
+    const uint32_t quads = knife.size() ? knife.size() - 1 : 0u;
+    append_knife_boxes(packed, quads, [&](uint32_t j, vec3& lo, vec3& hi) {
+        lo = hi = knife.a[j];
+        for (vec3 c : {knife.b[j], knife.a[j + 1], knife.b[j + 1]}) add_to_box(lo, hi, c);
+    });
+    const size_t segment_boxes = packed.size();
+    append_knife_boxes(packed, static_cast<uint32_t>(inner.p.size()), [&](uint32_t i, vec3& lo, vec3& hi) {
+        lo = hi = inner.p[i];
+        add_to_box(lo, hi, inner.q[i]);
+    });
     KnifeArrays k;
     k.packed = make_array(ex.memory(), packed);
     k.a = k.packed.data();
     k.b = k.a + knife.a.size();
     k.p = k.b + knife.b.size();
     k.q = k.p + inner.p.size();
+    k.quad_boxes = k.a + quad_boxes;
+    k.segment_boxes = k.a + segment_boxes;
     return k;
 }
 
@@ -132,7 +149,7 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     c.face_code = Array<uint32_t>(mem, F + 1);
     c.edge_t = Array<float>(mem, E);
     c.face_bary = Array<float>(mem, 3 * size_t(F));
-    const KnifeView view{k.a, k.b, knife.size(), knife.start_vertex, knife.end_vertex};
+    const KnifeView view{k.a, k.b, knife.size(), knife.start_vertex, knife.end_vertex, KnifeBoxes{k.quad_boxes}};
     const vec3* pos = rest_space ? st.rest.data() : st.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, maxf(snap, kSlideSnap), c.edge_status.data(),
                    c.edge_t.data());
@@ -218,7 +235,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     ex.stamp(kCutBegin);
     const InnerSegments inner = knife_inner_segments(knife);
     const KnifeArrays k = upload_knife(ex, knife, inner);
-    SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q);
+    SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q, k.segment_boxes);
     segs.graze = kAlongBoundary * cp.mean_edge;  // the reach within which a knife runs along a boundary
     Crossings c = find_crossings(ex, st, knife, k, segs, rest_space, cp, slide);
     ex.stamp(kCutInfo);

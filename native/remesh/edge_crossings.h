@@ -4,13 +4,14 @@
 // node instead, so no sliver is made.
 //
 // In:  #E by 2 edges, #V positions (current or rest), #Q knife quads as
-//      ribbon points a[0..Q], b[0..Q].
+//      ribbon points a[0..Q], b[0..Q] and their boxes (knife_boxes.h).
 // Out: #E status (kEdge*), #E parameter t from the lower node.
 #pragma once
 
 #include "core/math.h"
 #include "core/topology.h"
 #include "remesh/cut_codes.h"
+#include "remesh/knife_boxes.h"
 #include "remesh/segment_triangle.h"
 
 namespace tc {
@@ -22,6 +23,7 @@ struct KnifeView {
     // Vertices the knife starts and ends at (kNone if none): crossings
     // within snap of them are the knife leaving or reaching them, not cuts.
     uint32_t start_vertex = kNone, end_vertex = kNone;
+    KnifeBoxes quads;  // of the points - 1 quads
 };
 
 template <class Ex>
@@ -34,7 +36,9 @@ void edge_crossings(Ex& ex, uint32_t E, const uint32_t* edges, const vec3* pos, 
         const bool hi_fixed = hi == knife.start_vertex || hi == knife.end_vertex;
         float sum = 0.0f;
         uint32_t hits = 0;
-        for (uint32_t j = 0; j + 1 < knife.points; ++j) {
+        vec3 box_lo = p, box_hi = p;
+        add_to_box(box_lo, box_hi, q);
+        visit_knife_near(knife.quads, knife.points ? knife.points - 1 : 0u, box_lo, box_hi, [&](uint32_t j) {
             const vec3 a0 = knife.a[j], b0 = knife.b[j], a1 = knife.a[j + 1], b1 = knife.b[j + 1];
             float t, u, v;
             // The two triangles of the quad share the diagonal a0-b1; a crossing
@@ -49,7 +53,8 @@ void edge_crossings(Ex& ex, uint32_t E, const uint32_t* edges, const vec3* pos, 
                 sum += t;
                 ++hits;
             }
-        }
+            return true;
+        });
         uint32_t st = kEdgeUncut;
         float t = 0.0f;
         if (hits) {

@@ -15,6 +15,7 @@
 #include "core/topology.h"
 #include "exec/atomics.h"
 #include "remesh/cut_codes.h"
+#include "remesh/knife_boxes.h"
 #include "remesh/segment_triangle.h"
 #include "topology/boundary_vertices.h"
 
@@ -26,6 +27,7 @@ struct SegmentsView {
     const vec3* p = nullptr;
     const vec3* q = nullptr;
     uint32_t count = 0;
+    KnifeBoxes boxes;  // of the count segments
     uint32_t start_line = kNone, end_line = kNone;
     uint32_t start_vertex = kNone, end_vertex = kNone;
     bool long_stroke = false;  // Knife::long_stroke
@@ -122,11 +124,14 @@ constexpr float kTipOnCorner = 1e-3f;
 
 TC_HD TC_INLINE KnifeInFace knife_in_face(const vec3 P[3], const SegmentsView& segs) {
     KnifeInFace k;
-    for (uint32_t i = 0; i < segs.count; ++i) {
+    vec3 lo = P[0], hi = P[0];
+    add_to_box(lo, hi, P[1]);
+    add_to_box(lo, hi, P[2]);
+    visit_knife_near(segs.boxes, segs.count, lo, hi, [&](uint32_t i) {
         float t, u, v;
         if (segment_triangle(segs.p[i], segs.q[i], P[0], P[1], P[2], t, u, v)) {
             const bool tip_line = i == segs.start_line || i == segs.end_line;
-            if (tip_line && maxf(1.0f - u - v, maxf(u, v)) > 1.0f - kTipOnCorner) continue;
+            if (tip_line && maxf(1.0f - u - v, maxf(u, v)) > 1.0f - kTipOnCorner) return true;
             k.ib[0] += 1.0f - u - v;
             k.ib[1] += u;
             k.ib[2] += v;
@@ -134,7 +139,8 @@ TC_HD TC_INLINE KnifeInFace knife_in_face(const vec3 P[3], const SegmentsView& s
             if (i == segs.start_line) k.tips |= kFaceTipStart;
             if (i == segs.end_line) k.tips |= kFaceTipEnd;
         }
-    }
+        return true;
+    });
     return k;
 }
 

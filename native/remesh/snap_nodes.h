@@ -93,12 +93,15 @@ void hold_nodes_where_the_knife_turns(Ex& ex, const ClothState& st, const Segmen
     const uint32_t* faces = st.faces.data();
     ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
         const vec3 A = pos[faces[3 * f]], B = pos[faces[3 * f + 1]], C = pos[faces[3 * f + 2]];
-        for (uint32_t i = 0; i < segs.count; ++i) {
+        vec3 lo = A, hi = A;
+        add_to_box(lo, hi, B);
+        add_to_box(lo, hi, C);
+        visit_knife_near(segs.boxes, segs.count, lo, hi, [&](uint32_t i) {
             float t, u, w;
-            if (!segment_triangle(segs.p[i], segs.q[i], A, B, C, t, u, w)) continue;
+            if (!segment_triangle(segs.p[i], segs.q[i], A, B, C, t, u, w)) return true;
             for (uint32_t j = 0; j < 3; ++j) may_slide[faces[3 * f + j]] = 0;  // the same value from every writer
-            return;
-        }
+            return false;
+        });
     });
 }
 
