@@ -13,7 +13,8 @@ add_executable(remesh_tests
   test_tether_repair.cpp
   test_host_waits.cpp
   test_step_cloths_drag.cpp
-  test_out_of_memory.cpp)
+  test_out_of_memory.cpp
+  test_knife_boxes.cpp)
 target_include_directories(remesh_tests PRIVATE ${TC_EIGEN_DIR})
 target_link_libraries(remesh_tests PRIVATE tearcloth_static GTest::gtest GTest::gtest_main)
 target_compile_definitions(remesh_tests PRIVATE TC_SCENES_DIR="${TC_SCENES_DIR}")
