@@ -208,6 +208,40 @@ struct Bench {
                            {"frame_with_cut", summary_json(fr)}});
     }
 
+    // Beside scene 16: a disc cut out of the curtain by one stroke of many
+    // points (a lasso tool, a mouse path handed over whole), timed per cut
+    // on a fresh curtain each time; the cut tests only the knife's pieces
+    // near each edge and face (remesh/knife_boxes.h).
+    void loop_cut(const std::string& file, uint32_t points) {
+        tc::HostMesh m;
+        if (!tcb::load_scene_mesh(opt.scenes + "/" + file, m, opt.reorder)) return;
+        std::vector<tc::vec3> loop(points + 1);
+        for (uint32_t i = 0; i <= points; ++i) {
+            const float a = 2.0f * 3.14159265f * float(i % points) / float(points);
+            loop[i] = tc::vec3{0.5f + 0.3f * std::cos(a), 0.5f + 0.3f * std::sin(a), 0.0f};
+        }
+        const tc::Knife k = tc::knife_from_blade(loop.data(), points + 1, tc::vec3{0, 0, 0.1f});
+        std::vector<double> cuts;
+        CutSamples cs;
+        std::unique_ptr<tc::Cloth> c;
+        for (int r = 0; r < 1 + opt.reps; ++r) {  // the first is warm-up
+            c = curtain(m);
+            const double t = timed_cut(*c, k, true, cs);
+            if (r > 0) cuts.push_back(t);
+        }
+        const std::string label = "16d loop, " + std::to_string(points) + " pts";
+        const uint32_t faces = uint32_t(m.faces.size() / 3);
+        const Summary ct = tcb::summarize(cuts);
+        std::printf("%-6s %-22s %9u %10s %10.3f\n", name.c_str(), label.c_str(), faces, "", ct.median * 1e3);
+        print_quality(*c, m);  // two pieces: the disc is out
+        out.push_back(json{{"backend", name},
+                           {"scene", label},
+                           {"faces", faces},
+                           {"knife_points", points + 1},
+                           {"pieces", c->pieces(nullptr)},
+                           {"cut", cs.to_json()}});
+    }
+
     // Paper scene 17: a horizontal drag cutting a little further every frame
     // through the moving cloth (world space).
     void scene17(const std::string& file) {
@@ -477,6 +511,7 @@ int main(int argc, char** argv) {
                 bench.scene16("cloth_2822.obj", "16a six cuts");
                 bench.scene16("cloth_9022.obj", "16b six cuts");
                 bench.scene16("cloth_38298.obj", "16c six cuts");
+                bench.loop_cut("cloth_38298.obj", 1024);
             }
             if (wanted("17")) bench.scene17("cloth_38298.obj");
             if (wanted("18")) {
