@@ -506,6 +506,8 @@ TC_API tc_status tc_cloth_read_indices(const tc_cloth* cloth, uint32_t* out_indi
  * surface crosses is cut through where the knife went: new vertices and
  * triangles are made, and the two sides separate. A knife that misses
  * changes nothing. out_faces_cut_or_null receives the number of faces cut.
+ * A knife may have any number of points (a lasso of a thousand points is one
+ * cut): each edge and face tests only the knife's stretches near it.
  * Vertex indices below the old vertex count keep their meaning; new
  * vertices are appended. A vertex within 0.3 of an edge of the knife (not
  * pinned) slides along that edge onto it, rest and current position, uv and

@@ -3,7 +3,7 @@
 // frame), gives the same pieces as the whole path in one cut, in rest space
 // and in world space on a cloth that moves between the strokes; a crack that
 // ends inside goes on from either tip; a loop drawn in many strokes cuts out
-// its disc. Piece areas are checked against the exact geometry of the path.
+// its disc, and so does a lasso of a thousand points in one cut. Piece areas are checked against the exact geometry of the path.
 #include <algorithm>
 
 #include "remesh_support.h"
@@ -133,6 +133,38 @@ TEST(Strokes, ALoopDrawnInManyStrokesCutsOutItsDisc) {
             // the inscribed polygon's area
             const double disc = 0.5 * n * 0.25 * 0.25 * std::sin(2 * 3.14159265358979 / n);
             EXPECT_NEAR(a[1], disc, 0.01) << where;
+        }
+        ++mesh;
+    }
+}
+
+TEST(Strokes, ALassoOfAThousandPointsInOneCutCutsOutItsShape) {
+    // a lasso tool hands the whole path over at once: a circle and a wavy
+    // loop of 1000 points each, one cut; the piece inside has the area of
+    // the polygon (shoelace), within the snap bound
+    auto be = backend_under_test();
+    int mesh = 0;
+    for (const tc::HostMesh& m : test_meshes()) {
+        const double area0 = total_area(m.positions, m.faces);
+        for (float wave : {0.0f, 0.04f}) {
+            const uint32_t n = 1000;
+            std::vector<vec3> loop;
+            for (uint32_t i = 0; i <= n; ++i) {
+                const float a = 2.0f * 3.14159265f * float(i % n) / float(n);
+                const float r = 0.25f + wave * std::sin(7.0f * a);
+                loop.push_back(vec3{0.5f + r * std::cos(a), 0.5f + r * std::sin(a), 0});
+            }
+            double shape = 0;
+            for (uint32_t i = 0; i < n; ++i)
+                shape += 0.5 * (double(loop[i].x) * loop[i + 1].y - double(loop[i + 1].x) * loop[i].y);
+            auto c = be->create_cloth(m, tc::SolverParams{}, tc::CutParams{});
+            const std::string where = "mesh " + std::to_string(mesh) + ", wave " + std::to_string(wave);
+            ASSERT_GT(c->cut(tc::knife_from_blade(loop.data(), n + 1, vec3{0, 0, 0.1f}), true), 0u) << where;
+            expect_valid_mesh(c->snapshot(), area0, where);
+            if (HasFatalFailure()) return;
+            const std::vector<double> a = piece_rest_areas(*c);
+            ASSERT_EQ(a.size(), 2u) << where;
+            EXPECT_NEAR(a[1], shape, 0.01) << where;
         }
         ++mesh;
     }
