@@ -121,12 +121,13 @@ KnifeArrays upload_knife(Ex& ex, const Knife& knife, const InnerSegments& inner)
 // Where the knife crosses the mesh: per edge the crossing's status and
 // parameter (#E each), per face its code and barycentric CutPoint (#F + 1,
 // #F by 3), per edge whether the cut runs along it (#E); and the nodes slid
-// onto the knife (their attributes, and a #V flag of which moved).
+// onto the knife (their attributes, and a #V flag of which moved); #V flags
+// of the boundary nodes and of those among them that may not slide.
 struct Crossings {
     Array<uint32_t> edge_status, edge_bits, face_code;
     Array<float> edge_t, face_bary;
     VertexAttributes snapped;
-    Array<uint32_t> moved, border_corner;
+    Array<uint32_t> moved, border, border_corner;
     CutInfo info() const {
         return CutInfo{edge_status.data(), edge_t.data(), edge_bits.data(), face_code.data(), face_bary.data()};
     }
@@ -153,7 +154,8 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
     const vec3* pos = rest_space ? st.rest.data() : st.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, maxf(snap, kSlideSnap), c.edge_status.data(),
                    c.edge_t.data());
-    snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, c.border_corner, slide);
+    snap_nodes(ex, st, c.edge_status.data(), c.edge_t.data(), segs, pos, c.snapped, c.moved, c.border, c.border_corner,
+               slide);
     pos = rest_space ? c.snapped.rest.data() : c.snapped.x.data();
     edge_crossings(ex, E, st.topo.edges.data(), pos, view, snap, c.edge_status.data(), c.edge_t.data());
     Array<uint32_t> along_face(mem, F);
@@ -170,7 +172,8 @@ Crossings find_crossings(Ex& ex, const ClothState& st, const Knife& knife, const
                      tip_side.data());
     ex.stamp(kCutCrossings);
     codes_from_crossings(ex, st, c.edge_status.data(), c.edge_t.data(), pos, segs, cp.face_margin_used(),
-                         along_face.data(), tip_side.data(), c.face_code.data(), c.face_bary.data(), c.edge_bits.data());
+                         along_face.data(), tip_side.data(), c.face_code.data(), c.face_bary.data(), c.edge_bits.data(),
+                         c.border.data());
     return c;
 }
 

@@ -456,19 +456,23 @@ void edge_cut_bits(Ex& ex, uint32_t E, const uint32_t* edges, const uint32_t* ed
 // What a cut (a knife's or the melt isoline's) does to each face and edge,
 // from its edge crossings: the face codes and CutPoint weights (#F, #F by 3),
 // then the edges' cut bits (#E), in the order both need. pos: the node
-// positions the crossings were found on.
+// positions the crossings were found on; border_or_null: the #V flags of
+// boundary_vertices where the caller has them.
 template <class Ex>
 void codes_from_crossings(Ex& ex, const ClothState& st, const uint32_t* edge_status, const float* edge_t,
                           const vec3* pos, SegmentsView segs, float margin, const uint32_t* along_face,
-                          const uint32_t* tip_side, uint32_t* code, float* face_bary, uint32_t* edge_bits) {
-    const Array<uint32_t> border = boundary_vertices(ex, st.topo, st.vertex_count);
+                          const uint32_t* tip_side, uint32_t* code, float* face_bary, uint32_t* edge_bits,
+                          const uint32_t* border_or_null = nullptr) {
+    Array<uint32_t> own_border;
+    if (!border_or_null) own_border = boundary_vertices(ex, st.topo, st.vertex_count);
+    const uint32_t* border = border_or_null ? border_or_null : own_border.data();
     Array<uint32_t> on_border(ex.memory(), 1);
     on_border.set_zero();
     // (read only for a knife's crack tips: the melt isoline has none)
-    if (segs.count > 0) knife_crosses_boundary(ex, st.topo, edge_status, border.data(), on_border.data());
+    if (segs.count > 0) knife_crosses_boundary(ex, st.topo, edge_status, border, on_border.data());
     face_cutinfo(ex, st.face_count, st.faces.data(), st.topo.face_edges.data(), st.topo.edges.data(),
-                 st.topo.edge_faces.data(), edge_status, edge_t, pos, segs, margin, border.data(),
-                 on_border.data(), along_face, tip_side, code, face_bary);
+                 st.topo.edge_faces.data(), edge_status, edge_t, pos, segs, margin, border, on_border.data(),
+                 along_face, tip_side, code, face_bary);
     edge_cut_bits(ex, st.topo.edge_count, st.topo.edges.data(), st.topo.edge_faces.data(), st.faces.data(),
                   st.topo.face_edges.data(), code, edge_bits);
 }

@@ -55,10 +55,11 @@ struct SnapView {
     const vec3 *rest, *x;       // the snapped attributes so far
 };
 
-// Per vertex: whether it lies on a boundary (border) and whether it may
-// slide (not on one, or on a straight stretch of it: may_slide).
+// Per vertex: whether it lies on a boundary (border), whether it may slide
+// (not on one, or on a straight stretch of it: may_slide), and whether it is
+// a boundary node that may not (border_corner).
 template <class Ex>
-void snap_borders(Ex& ex, const ClothState& st, uint32_t* border, uint32_t* may_slide) {
+void snap_borders(Ex& ex, const ClothState& st, uint32_t* border, uint32_t* may_slide, uint32_t* border_corner) {
     const uint32_t* off = st.topo.corner_offsets.data();
     const uint32_t* corners = st.topo.corners.data();
     const uint32_t* fe = st.topo.face_edges.data();
@@ -80,8 +81,10 @@ void snap_borders(Ex& ex, const ClothState& st, uint32_t* border, uint32_t* may_
         }
         border[v] = nb ? 1u : 0u;
         const vec3 c = cross(bdir[0], bdir[1]);
-        may_slide[v] = nb == 0 || (nb == 2 && dot(bdir[0], bdir[1]) < 0.0f &&
-                                   dot(c, c) <= 1e-8f * dot(bdir[0], bdir[0]) * dot(bdir[1], bdir[1]));
+        const bool slides = nb == 0 || (nb == 2 && dot(bdir[0], bdir[1]) < 0.0f &&
+                                        dot(c, c) <= 1e-8f * dot(bdir[0], bdir[0]) * dot(bdir[1], bdir[1]));
+        may_slide[v] = slides ? 1u : 0u;
+        border_corner[v] = nb && !slides ? 1u : 0u;
     });
 }
 
@@ -172,28 +175,26 @@ TC_HD TC_INLINE void veto_bad_slide(const SnapView& q, uint32_t v) {
     }
 }
 
-// border_corner (out, #V): 1 for a node of a boundary that may not slide
-// along it (a crack's tip, a corner), for snap_beside_bent_nodes.
+// border (out, #V): 1 for a node on a boundary (boundary_vertices), for
+// the face codes; border_corner (out, #V): 1 for a node of a boundary that
+// may not slide along it (a crack's tip, a corner), for
+// snap_beside_bent_nodes.
 template <class Ex>
 void snap_nodes(Ex& ex, const ClothState& st, const uint32_t* status, const float* param, SegmentsView segs,
-                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, Array<uint32_t>& border_corner,
-                bool slide = true) {
+                const vec3* pos, VertexAttributes& out, Array<uint32_t>& moves, Array<uint32_t>& border,
+                Array<uint32_t>& border_corner, bool slide = true) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count;
     Array<float> want(mem, V);
-    Array<uint32_t> along(mem, V), wins(mem, V), border(mem, V), may_slide(mem, V);
+    Array<uint32_t> along(mem, V), wins(mem, V), may_slide(mem, V);
     moves = Array<uint32_t>(mem, V);
     moves.set_zero();
+    border = Array<uint32_t>(mem, V);
     border_corner = Array<uint32_t>(mem, V);
     // the snapped attributes, updated round by round
     out.allocate(mem, V);
     out.copy_prefix_from(st, V);
-    snap_borders(ex, st, border.data(), may_slide.data());
-    {
-        const uint32_t *bo = border.data(), *sl = may_slide.data();
-        uint32_t* fixed = border_corner.data();
-        ex.for_each(V, [=] TC_HD(uint32_t v) { fixed[v] = bo[v] && !sl[v]; });
-    }
+    snap_borders(ex, st, border.data(), may_slide.data(), border_corner.data());
     hold_nodes_where_the_knife_turns(ex, st, segs, pos, may_slide.data());
     const SnapView q{st.topo.corner_offsets.data(),
                      st.topo.corners.data(),

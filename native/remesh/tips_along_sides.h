@@ -55,9 +55,9 @@ void tips_along_sides(Ex& ex, const ClothState& st, const vec3* pos, SegmentsVie
     ex.for_each(F, [=] TC_HD(uint32_t f) {
         const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
+        if (fp.count != 1 || fp.nodes == 0u) return;
         const KnifeInFace k = knife_in_face(fp.P, segs);
-        if (fp.count != 1 || fp.nodes == 0u || k.inner != 1 || (k.tips != kFaceTipStart && k.tips != kFaceTipEnd))
-            return;
+        if (k.inner != 1 || (k.tips != kFaceTipStart && k.tips != kFaceTipEnd)) return;
         const uint32_t m = bit_index3(fp.nodes);
         // side s joins corners s + 1 and s + 2; the tip's weight on corner s
         // is its distance from the side over the face's height there

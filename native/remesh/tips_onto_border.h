@@ -38,8 +38,9 @@ void tips_onto_border(Ex& ex, const ClothState& st, const vec3* pos, SegmentsVie
     ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
         const uint32_t n[3] = {faces[3 * f], faces[3 * f + 1], faces[3 * f + 2]};
         const FacePorts fp = face_ports(n, face_edges + 3 * f, edges, status, param, pos, segs);
+        if (fp.count != 1) return;
         const KnifeInFace k = knife_in_face(fp.P, segs);
-        if (fp.count != 1 || k.inner != 1 || !k.tips) return;
+        if (k.inner != 1 || !k.tips) return;
         if (tip_beside_followed_boundary(fp, along_face, f)) return;  // face_cutinfo ends it at its port
         // side s joins corners s + 1 and s + 2: the tip's weight on corner s
         // is its distance from that side over the face's height there
