@@ -44,6 +44,79 @@ void cut_edges(Ex& ex, const RefinedMesh& rm, const Topology& rt, uint32_t* edge
     });
 }
 
+// The fans label_wedges handles with a table of each corner's neighbours
+// (the corners across its two sides), found once: a vertex's corners are
+// then glued in sweeps of n steps instead of n^2. Larger fans (rare) scan.
+constexpr uint32_t kWedgeFanMax = 24;
+
+// cs: the n corners of one vertex (n <= kWedgeFanMax); label (out, by
+// corner id): the lowest corner of each corner's wedge.
+TC_HD TC_INLINE void label_small_fan(const uint32_t* cs, uint32_t n, const uint32_t* face_edges,
+                                     const uint32_t* edge_faces, const uint32_t* edge_cut, uint32_t* label) {
+    uint8_t nb[kWedgeFanMax][2];
+    for (uint32_t i = 0; i < n; ++i) {
+        const uint32_t c = cs[i], f = c / 3, k = c % 3;
+        for (uint32_t s = 1; s <= 2; ++s) {
+            nb[i][s - 1] = 0xffu;
+            const uint32_t edge = face_edges[3 * f + (k + s) % 3];  // a side through this vertex
+            if (edge_cut[edge]) continue;
+            const uint32_t g = edge_faces[2 * edge] == f ? edge_faces[2 * edge + 1] : edge_faces[2 * edge];
+            if (g == kNone) continue;
+            for (uint32_t i2 = 0; i2 < n; ++i2)
+                if (cs[i2] / 3 == g) {
+                    nb[i][s - 1] = uint8_t(i2);
+                    break;
+                }
+        }
+    }
+    uint32_t lab[kWedgeFanMax];
+    for (uint32_t i = 0; i < n; ++i) lab[i] = cs[i];
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (uint32_t i = 0; i < n; ++i)
+            for (uint32_t s = 0; s < 2; ++s) {
+                const uint32_t j = nb[i][s];
+                if (j == 0xffu) continue;
+                const uint32_t m = lab[i] < lab[j] ? lab[i] : lab[j];
+                if (lab[i] != m || lab[j] != m) {
+                    lab[i] = lab[j] = m;
+                    changed = true;
+                }
+            }
+    }
+    for (uint32_t i = 0; i < n; ++i) label[cs[i]] = lab[i];
+}
+
+// The same for a fan of any size: min-label propagation over the corners,
+// each finding its neighbours by a scan; a ring of n corners settles in at
+// most n sweeps.
+TC_HD TC_INLINE void label_fan_by_scans(const uint32_t* cs, uint32_t n, const uint32_t* face_edges,
+                                        const uint32_t* edge_faces, const uint32_t* edge_cut, uint32_t* label) {
+    for (uint32_t i = 0; i < n; ++i) label[cs[i]] = cs[i];
+    for (bool changed = true; changed;) {
+        changed = false;
+        for (uint32_t i = 0; i < n; ++i) {
+            const uint32_t c = cs[i], f = c / 3, k = c % 3;
+            for (uint32_t s = 1; s <= 2; ++s) {
+                const uint32_t edge = face_edges[3 * f + (k + s) % 3];  // a side through this vertex
+                if (edge_cut[edge]) continue;
+                const uint32_t g = edge_faces[2 * edge] == f ? edge_faces[2 * edge + 1] : edge_faces[2 * edge];
+                if (g == kNone) continue;
+                for (uint32_t i2 = 0; i2 < n; ++i2) {
+                    const uint32_t c2 = cs[i2];
+                    if (c2 / 3 != g) continue;
+                    const uint32_t m = label[c] < label[c2] ? label[c] : label[c2];
+                    if (label[c] != m || label[c2] != m) {
+                        label[c] = m;
+                        label[c2] = m;
+                        changed = true;
+                    }
+                }
+            }
+        }
+    }
+}
+
 // Per refined vertex: labels each of its corners with the lowest corner of
 // its wedge (#C labels), and counts the new vertices it needs (#R + 1: one a
 // wedge, less the one an old vertex keeps; the last entry 0).
@@ -61,31 +134,10 @@ void label_wedges(Ex& ex, uint32_t V, const RefinedMesh& rm, const Topology& rt,
             return;
         }
         const uint32_t b = off[r], e = off[r + 1];
-        for (uint32_t i = b; i < e; ++i) label[corners[i]] = corners[i];
-        // min-label propagation over this vertex's corners; a ring of n
-        // corners settles in at most n sweeps
-        for (bool changed = true; changed;) {
-            changed = false;
-            for (uint32_t i = b; i < e; ++i) {
-                const uint32_t c = corners[i], f = c / 3, k = c % 3;
-                for (uint32_t s = 1; s <= 2; ++s) {
-                    const uint32_t edge = face_edges[3 * f + (k + s) % 3];  // a side through this vertex
-                    if (edge_cut[edge]) continue;
-                    const uint32_t g = edge_faces[2 * edge] == f ? edge_faces[2 * edge + 1] : edge_faces[2 * edge];
-                    if (g == kNone) continue;
-                    for (uint32_t i2 = b; i2 < e; ++i2) {
-                        const uint32_t c2 = corners[i2];
-                        if (c2 / 3 != g) continue;
-                        const uint32_t m = label[c] < label[c2] ? label[c] : label[c2];
-                        if (label[c] != m || label[c2] != m) {
-                            label[c] = m;
-                            label[c2] = m;
-                            changed = true;
-                        }
-                    }
-                }
-            }
-        }
+        if (e - b <= kWedgeFanMax)
+            label_small_fan(corners + b, e - b, face_edges, edge_faces, edge_cut, label);
+        else
+            label_fan_by_scans(corners + b, e - b, face_edges, edge_faces, edge_cut, label);
         uint32_t w = 0;
         for (uint32_t i = b; i < e; ++i) w += label[corners[i]] == corners[i] ? 1u : 0u;
         new_vertices[r] = r < V ? (w > 0 ? w - 1 : 0) : w;
