@@ -9,7 +9,8 @@
 //
 // build_tethers: multi-source shortest paths (Bellman-Ford as Jacobi sweeps
 //   over each vertex's corners, double-buffered, so the result does not
-//   depend on thread order), when the pins change.
+//   depend on thread order, in buckets of length: delta stepping), when the
+//   pins change.
 // repair_tethers: the same result after cuts and tears, from the paths
 //   before them: only the paths the cut broke are found again.
 // Each vertex keeps the lexicographically least (length, anchor, parent)
@@ -19,6 +20,8 @@
 //   vertex (kNone: untethered), #V path length, #V parent (the neighbour the
 //   path comes through; the vertex itself at a pin).
 #pragma once
+
+#include <cstring>
 
 #include "core/cloth_state.h"
 #include "exec/atomics.h"
@@ -62,8 +65,26 @@ struct RelaxView {
     uint32_t *new_anchor, *new_parent, *improved;  // per list entry
     float* new_length;
     uint32_t* listed;  // #V: on the next sweep's list already
-    uint32_t* count;   // [0] this sweep's list length, [1] the next one's
+    uint32_t* count;   // [0] this sweep's list length, [1] the next one's, [2] and [3] the deferred lists'
+    // delta stepping (relax): an improved vertex lists its neighbours only
+    // while its length is below the threshold, else it waits, once, on the
+    // deferred list
+    uint32_t* deferred_flag;  // #V: on the deferred list
+    uint32_t* steps;          // [0] the threshold, [1] the least deferred length (float bits), [2] the bucket width
 };
+
+// Lengths are never negative, so their float bits order as they do: an
+// atomic minimum of the bits is one of the lengths.
+TC_HD TC_INLINE uint32_t length_bits(float l) {
+    uint32_t b;
+    std::memcpy(&b, &l, sizeof b);
+    return b;
+}
+TC_HD TC_INLINE float bits_length(uint32_t b) {
+    float l;
+    std::memcpy(&l, &b, sizeof l);
+    return l;
+}
 
 // List entry k of this sweep: the least (length, anchor, parent) over its
 // neighbours' paths, one answer whatever the order; pinned vertices keep
@@ -103,30 +124,46 @@ TC_HD TC_INLINE void relax_apply(const RelaxView& w, const uint32_t* list, uint3
     w.parent[v] = w.new_parent[k];
 }
 
-// ... and, if it improved, its unpinned neighbours put on the next list once.
-TC_HD TC_INLINE void relax_list_neighbours(const RelaxView& w, const uint32_t* list, uint32_t* next, uint32_t k) {
-    if (k >= w.count[0] || !w.improved[k]) return;
-    const uint32_t v = list[k];
+// v's unpinned neighbours put on a list (of length *count) once.
+TC_HD TC_INLINE void relax_list_neighbours_of(const RelaxView& w, uint32_t v, uint32_t* next, uint32_t* count) {
     for (uint32_t i = w.coff[v]; i < w.coff[v + 1]; ++i) {
         const uint32_t c = w.corners[i], f = c / 3, kk = c % 3;
         for (uint32_t j = 1; j < 3; ++j) {
             const uint32_t u = w.faces[3 * f + (kk + j) % 3];
-            if (!w.pinned[u] && atomic_or(&w.listed[u], 1u) == 0u) next[atomic_add(&w.count[1], 1u)] = u;
+            if (!w.pinned[u] && atomic_or(&w.listed[u], 1u) == 0u) next[atomic_add(count, 1u)] = u;
         }
     }
+}
+
+// v waits on the deferred list (once) until the threshold passes its length.
+TC_HD TC_INLINE void relax_defer(const RelaxView& w, uint32_t v, uint32_t* deferred, uint32_t* count) {
+    atomic_min(&w.steps[1], length_bits(w.length[v]));
+    if (atomic_or(&w.deferred_flag[v], 1u) == 0u) deferred[atomic_add(count, 1u)] = v;
+}
+
+// ... and, if it improved, its neighbours listed for the next sweep, or it
+// deferred.
+TC_HD TC_INLINE void relax_list_neighbours(const RelaxView& w, const uint32_t* list, uint32_t* next, uint32_t* deferred,
+                                           uint32_t k) {
+    if (k >= w.count[0] || !w.improved[k]) return;
+    const uint32_t v = list[k];
+    if (w.length[v] <= bits_length(w.steps[0]))
+        relax_list_neighbours_of(w, v, next, &w.count[1]);
+    else
+        relax_defer(w, v, deferred, &w.count[2]);
 }
 
 // One sweep of relax over list's entries k = t, t + n, ... of a team of n
 // threads (the three passes, a barrier after each, then the lists' lengths
 // moved on).
-TC_HD TC_INLINE void relax_sweep(const RelaxView& w, const uint32_t* list, uint32_t* next, uint32_t t, uint32_t n,
-                                 TeamSync sync) {
+TC_HD TC_INLINE void relax_sweep(const RelaxView& w, const uint32_t* list, uint32_t* next, uint32_t* deferred,
+                                 uint32_t t, uint32_t n, TeamSync sync) {
     const uint32_t m = w.count[0];
     for (uint32_t k = t; k < m; k += n) relax_propose(w, list, k);
     sync.wait();
     for (uint32_t k = t; k < m; k += n) relax_apply(w, list, k);
     sync.wait();
-    for (uint32_t k = t; k < m; k += n) relax_list_neighbours(w, list, next, k);
+    for (uint32_t k = t; k < m; k += n) relax_list_neighbours(w, list, next, deferred, k);
     sync.wait();
     if (t == 0) {
         w.count[0] = w.count[1];
@@ -135,12 +172,60 @@ TC_HD TC_INLINE void relax_sweep(const RelaxView& w, const uint32_t* list, uint3
     sync.wait();
 }
 
+// When the list has emptied: the threshold raised to a bucket past the least
+// deferred length, and the deferred vertices below it list their neighbours
+// on the (empty) list; the others stay deferred, onto the other deferred list.
+TC_HD TC_INLINE void relax_next_bucket(const RelaxView& w, uint32_t* list, const uint32_t* deferred,
+                                       uint32_t* deferred_next, uint32_t t, uint32_t n, TeamSync sync) {
+    if (t == 0) {
+        w.steps[0] = length_bits(bits_length(w.steps[1]) + bits_length(w.steps[2]));
+        w.steps[1] = 0x7f800000u;  // +inf
+    }
+    sync.wait();
+    const float threshold = bits_length(w.steps[0]);
+    const uint32_t m = w.count[2];
+    for (uint32_t k = t; k < m; k += n) {
+        const uint32_t v = deferred[k];
+        if (w.length[v] <= threshold) {
+            w.deferred_flag[v] = 0u;
+            relax_list_neighbours_of(w, v, list, &w.count[0]);
+        } else {
+            atomic_min(&w.steps[1], length_bits(w.length[v]));
+            deferred_next[atomic_add(&w.count[3], 1u)] = v;
+        }
+    }
+    sync.wait();
+    if (t == 0) {
+        w.count[2] = w.count[3];
+        w.count[3] = 0u;
+    }
+    sync.wait();
+}
+
+// The bucket's width in longest edges. Narrower buckets pass fewer lengths on
+// but take more rounds (cloth_38298 cut across, 2 threads: 2 edges, 250
+// rounds and 68k vertices listed, 8 ms; 8 edges, 186 rounds and 89k; one
+// bucket, Bellman-Ford, 147 and 302k, 40 ms). A round of the GPU's one block
+// costs its barriers whatever it holds, so the GPU takes wider ones (not yet
+// timed there). The result is the same for any width.
+template <class Ex>
+constexpr float kBucketEdges = Ex::is_device ? 8.0f : 2.0f;
+
 // Sweeps from t (upper bounds, each realised by a path) until no vertex
 // improves. Each sweep looks only at a worklist: the neighbours of the
 // vertices the last sweep improved (the first looks at every vertex), so a
 // repair costs what the cut broke, not the cloth's size. A sweep reads the
 // old values and writes the new ones in a second pass (Jacobi), so that the
 // list's order, which the atomics make, changes nothing.
+//
+// Delta stepping: an improved vertex lists its neighbours only if its length
+// lies below a threshold, which rises by a bucket (kBucketEdges longest
+// edges) past the least waiting length whenever the list empties. A vertex then
+// passes its length on once or twice, not once for every shorter path that
+// reaches it: Bellman-Ford alone visited each vertex 15 times on average
+// where a cut across cloth_38298 re-routed half of it. The result is the
+// same: the least (length, anchor, parent) of each vertex is one fixed
+// point whatever the order of the sweeps.
 //
 // The first sweep runs over the whole grid; the rest, whose lists are a
 // front of a few hundred vertices a sweep for as many sweeps as the longest
@@ -151,39 +236,68 @@ template <class Ex>
 void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count;
-    Array<uint32_t> list_a(mem, V), list_b(mem, V), listed(mem, V), counts(mem, 2), new_anchor(mem, V),
-        new_parent(mem, V), improved(mem, V);
+    Array<uint32_t> list_a(mem, V), list_b(mem, V), listed(mem, V), counts(mem, 4), new_anchor(mem, V),
+        new_parent(mem, V), improved(mem, V), deferred_a(mem, V), deferred_b(mem, V), deferred_flag(mem, V),
+        steps(mem, 3);
     Array<float> new_length(mem, V);
     listed.set_zero();
+    deferred_flag.set_zero();
     const RelaxView w{st.faces.data(),     st.topo.corner_offsets.data(), st.topo.corners.data(), st.pinned.data(),
                       cl,                  t.anchor.data(),               t.parent.data(),        t.length.data(),
                       new_anchor.data(),   new_parent.data(),             improved.data(),        new_length.data(),
-                      listed.data(),       counts.data()};
+                      listed.data(),       counts.data(),                 deferred_flag.data(),   steps.data()};
     uint32_t* list = list_a.data();
     uint32_t* next = list_b.data();
+    uint32_t* deferred = deferred_a.data();
+    uint32_t* deferred_next = deferred_b.data();
     {
         uint32_t* count = w.count;
+        uint32_t* step = w.steps;
         ex.for_each(V, [=] TC_HD(uint32_t v) {
             list[v] = v;
             if (v == 0) {
-                count[0] = V;
-                count[1] = 0;
+                for (uint32_t i = 0; i < 4; ++i) count[i] = i == 0 ? V : 0u;
+                step[0] = 0u;           // a threshold of 0: the first sweep defers every improvement
+                step[1] = 0x7f800000u;  // +inf
+                step[2] = 0u;
             }
+        });
+        const uint32_t F = st.face_count;
+        const float width = kBucketEdges<Ex>;
+        ex.for_each(F, [=] TC_HD(uint32_t f) {
+            float m = 0.0f;
+            for (uint32_t i = 0; i < 6; ++i) m = maxf(m, cl[6 * f + i]);
+            atomic_max(&step[2], length_bits(width * m));
         });
     }
     ex.for_each(V, [=] TC_HD(uint32_t k) { relax_propose(w, list, k); });
     ex.for_each(V, [=] TC_HD(uint32_t k) { relax_apply(w, list, k); });
-    ex.for_each(V, [=] TC_HD(uint32_t k) { relax_list_neighbours(w, list, next, k); });
+    ex.for_each(V, [=] TC_HD(uint32_t k) { relax_list_neighbours(w, list, next, deferred, k); });
     ex.run_small_team([=] TC_HD(uint32_t tid, uint32_t n, TeamSync sync) {
         if (tid == 0) {
             w.count[0] = w.count[1];
             w.count[1] = 0u;
         }
         sync.wait();
-        uint32_t* lists[2] = {next, list};  // the first sweep wrote next
-        // Bellman-Ford ends within V sweeps; the bound only guards the loop
-        for (uint32_t sweep = 0; sweep < V && w.count[0] != 0u; ++sweep)
-            relax_sweep(w, lists[sweep & 1u], lists[(sweep & 1u) ^ 1u], tid, n, sync);
+        uint32_t *cur = next, *nxt = list;  // the first sweep wrote next
+        uint32_t *dcur = deferred, *dnxt = deferred_next;
+        // each round either sweeps a non-empty list or expands a deferred
+        // vertex, and Bellman-Ford ends within V sweeps a bucket; the bound
+        // only guards the loop
+        for (uint64_t round = 0; round < 4ull * V * V + 4; ++round) {
+            if (w.count[0] == 0u) {
+                if (w.count[2] == 0u) break;
+                relax_next_bucket(w, cur, dcur, dnxt, tid, n, sync);
+                uint32_t* s = dcur;
+                dcur = dnxt;
+                dnxt = s;
+                continue;
+            }
+            relax_sweep(w, cur, nxt, dcur, tid, n, sync);
+            uint32_t* s = cur;
+            cur = nxt;
+            nxt = s;
+        }
     });
 }
 
