@@ -63,10 +63,7 @@ TC_HD TC_INLINE void label_small_fan(const uint32_t* cs, uint32_t n, const uint3
             const uint32_t g = edge_faces[2 * edge] == f ? edge_faces[2 * edge + 1] : edge_faces[2 * edge];
             if (g == kNone) continue;
             for (uint32_t i2 = 0; i2 < n; ++i2)
-                if (cs[i2] / 3 == g) {
-                    nb[i][s - 1] = uint8_t(i2);
-                    break;
-                }
+                if (cs[i2] / 3 == g) nb[i][s - 1] = uint8_t(i2);  // a face holds a vertex once
         }
     }
     uint32_t lab[kWedgeFanMax];

@@ -147,7 +147,7 @@ TC_HD TC_INLINE void relax_list_neighbours(const RelaxView& w, const uint32_t* l
                                            uint32_t k) {
     if (k >= w.count[0] || !w.improved[k]) return;
     const uint32_t v = list[k];
-    if (w.length[v] <= bits_length(w.steps[0]))
+    if (!(w.length[v] > bits_length(w.steps[0])))  // (a NaN passes on: it must not wait forever)
         relax_list_neighbours_of(w, v, next, &w.count[1]);
     else
         relax_defer(w, v, deferred, &w.count[2]);
@@ -186,7 +186,7 @@ TC_HD TC_INLINE void relax_next_bucket(const RelaxView& w, uint32_t* list, const
     const uint32_t m = w.count[2];
     for (uint32_t k = t; k < m; k += n) {
         const uint32_t v = deferred[k];
-        if (w.length[v] <= threshold) {
+        if (!(w.length[v] > threshold)) {
             w.deferred_flag[v] = 0u;
             relax_list_neighbours_of(w, v, list, &w.count[0]);
         } else {
@@ -204,12 +204,13 @@ TC_HD TC_INLINE void relax_next_bucket(const RelaxView& w, uint32_t* list, const
 
 // The bucket's width in longest edges. Narrower buckets pass fewer lengths on
 // but take more rounds (cloth_38298 cut across, 2 threads: 2 edges, 250
-// rounds and 68k vertices listed, 8 ms; 8 edges, 186 rounds and 89k; one
-// bucket, Bellman-Ford, 147 and 302k, 40 ms). A round of the GPU's one block
-// costs its barriers whatever it holds, so the GPU takes wider ones (not yet
-// timed there). The result is the same for any width.
-template <class Ex>
-constexpr float kBucketEdges = Ex::is_device ? 8.0f : 2.0f;
+// rounds and 68k vertices listed, 8 ms; 4 edges, 208 and 75k, 10 ms; 8
+// edges, 186 and 89k, 12 ms; one bucket, Bellman-Ford, 147 and 302k, 40 ms);
+// a round of the GPU's one block costs its barriers whatever it holds. Both
+// backends take the same width: a vertex keeps its own value where a
+// neighbour's shorter path rounds to the same length, so the ties between two
+// pins could depend on the order of the buckets.
+constexpr float kBucketEdges = 4.0f;
 
 // Sweeps from t (upper bounds, each realised by a path) until no vertex
 // improves. Each sweep looks only at a worklist: the neighbours of the
@@ -263,7 +264,7 @@ void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
             }
         });
         const uint32_t F = st.face_count;
-        const float width = kBucketEdges<Ex>;
+        const float width = kBucketEdges;
         ex.for_each(F, [=] TC_HD(uint32_t f) {
             float m = 0.0f;
             for (uint32_t i = 0; i < 6; ++i) m = maxf(m, cl[6 * f + i]);
@@ -281,10 +282,12 @@ void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
         sync.wait();
         uint32_t *cur = next, *nxt = list;  // the first sweep wrote next
         uint32_t *dcur = deferred, *dnxt = deferred_next;
-        // each round either sweeps a non-empty list or expands a deferred
-        // vertex, and Bellman-Ford ends within V sweeps a bucket; the bound
-        // only guards the loop
-        for (uint64_t round = 0; round < 4ull * V * V + 4; ++round) {
+        // each round sweeps a non-empty list or opens a bucket; a vertex
+        // waits at most once (lengths only fall, the threshold only rises),
+        // so there are at most V buckets, and the sweeps of a bucket end
+        // within one more than the vertices it settles: the bound only
+        // guards the loop
+        for (uint32_t round = 0; round < 4u * V + 16u; ++round) {
             if (w.count[0] == 0u) {
                 if (w.count[2] == 0u) break;
                 relax_next_bucket(w, cur, dcur, dnxt, tid, n, sync);
