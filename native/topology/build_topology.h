@@ -73,9 +73,11 @@ void own_edges(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, uint32_t*
     });
 }
 
-// Per vertex, for each edge it owns (at edge_offsets[v]): the edge's ends and
-// its (at most two) faces; bad[v] counts its edges of more than two faces or
-// of two faces that wind the same way.
+// Per vertex, for each edge it owns (at edge_offsets[v]): the edge's ends, its
+// (at most two) faces, and its id in the face_edges slot of each face that
+// holds it (the slot of the face's third corner: only the edge's owner writes
+// it); bad[v] counts its edges of more than two faces or of two faces that
+// wind the same way.
 template <class Ex>
 void edges_and_faces(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, const uint32_t* candidates,
                      const uint32_t* edge_offsets, uint32_t* bad) {
@@ -83,6 +85,7 @@ void edges_and_faces(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, con
     const uint32_t* corners = t.corners.data();
     uint32_t* edges = t.edges.data();
     uint32_t* edge_faces = t.edge_faces.data();
+    uint32_t* fe = t.face_edges.data();
     const uint32_t E = t.edge_count;
     ex.for_each(V, [=] TC_HD(uint32_t v) {
         const uint32_t b = off[v], e = off[v + 1];
@@ -101,6 +104,7 @@ void edges_and_faces(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, con
                 const uint32_t nx = faces[f * 3 + (k + 1) % 3], pv = faces[f * 3 + (k + 2) % 3];
                 if (nx != w && pv != w) continue;
                 const int dir = (nx == w) ? 1 : -1;
+                fe[3 * f + (nx == w ? (k + 2) % 3 : (k + 1) % 3)] = id;
                 if (found == 0) {
                     f0 = f;
                     dir0 = dir;
@@ -118,32 +122,6 @@ void edges_and_faces(Ex& ex, uint32_t V, const uint32_t* faces, Topology& t, con
     });
 }
 
-// Per corner: the id of the edge opposite it, by binary search among the
-// edges its lower end owns (sorted by the other end).
-template <class Ex>
-void face_edge_ids(Ex& ex, uint32_t C, const uint32_t* faces, Topology& t, const uint32_t* edge_offsets) {
-    const uint32_t* edges = t.edges.data();
-    uint32_t* fe = t.face_edges.data();
-    const uint32_t E = t.edge_count;
-    ex.for_each(C, [=] TC_HD(uint32_t c) {
-        const uint32_t f = c / 3, k = c % 3;
-        uint32_t a = faces[f * 3 + (k + 1) % 3], b = faces[f * 3 + (k + 2) % 3];
-        if (a > b) {
-            const uint32_t s = a;
-            a = b;
-            b = s;
-        }
-        uint32_t lo = edge_offsets[a] < E ? edge_offsets[a] : E, hi = edge_offsets[a + 1] < E ? edge_offsets[a + 1] : E;
-        while (lo < hi) {
-            const uint32_t mid = (lo + hi) / 2;
-            if (edges[2 * mid + 1] < b)
-                lo = mid + 1;
-            else
-                hi = mid;
-        }
-        fe[c] = lo < E ? lo : (E ? E - 1 : 0);  // in range even under a wrong known count
-    });
-}
 }  // namespace topo_detail
 
 // known_edges: the edge count where the caller knows it (faces that only
@@ -187,12 +165,12 @@ Topology build_topology(Ex& ex, uint32_t vertex_count, const uint32_t* faces, ui
     }
     t.edges = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
     t.edge_faces = Array<uint32_t>(mem, 2 * size_t(t.edge_count));
-    if (known_edges != kNone) {  // edges a wrong (larger) count leaves unwritten name vertex and face 0
+    if (known_edges != kNone) {  // what a wrong (larger) count leaves unwritten names vertex, face and edge 0
         t.edges.set_zero();
         t.edge_faces.set_zero();
+        t.face_edges.set_zero();
     }
     topo_detail::edges_and_faces(ex, V, faces, t, candidates.data(), edge_offsets.data(), per_vertex.data());
-    topo_detail::face_edge_ids(ex, C, faces, t, edge_offsets.data());
     // a host sync: remeshes, valid by construction, skip it
     if (count_bad_edges) t.bad_edges = ex.reduce_sum(per_vertex.data(), V);
     return t;
