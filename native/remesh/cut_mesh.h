@@ -48,14 +48,16 @@ struct CutResult {
 // where those lie inside the cloth (kNone elsewhere, and at an end the knife
 // was given as a vertex): the crack tips a later stroke goes on from.
 // The inner segments (in the backend's memory at p, q, their boxes at
-// boxes) and the vertices the knife starts and ends at, with the knife's
-// surface there.
+// boxes), the vertices the knife starts and ends at, with the knife's
+// surface there, and the reach within which it runs along a boundary
+// (kAlongBoundary mean edges).
 inline SegmentsView knife_segments_view(const Knife& k, const InnerSegments& inner, const vec3* p, const vec3* q,
-                                        const vec3* boxes) {
+                                        const vec3* boxes, float mean_edge) {
     SegmentsView v;
     v.p = p;
     v.q = q;
     v.boxes = KnifeBoxes{boxes};
+    v.graze = kAlongBoundary * mean_edge;
     v.count = static_cast<uint32_t>(inner.p.size());
     v.start_line = inner.start_line;
     v.end_line = inner.end_line;
@@ -238,8 +240,7 @@ CutResult cut_mesh(Ex& ex, const ClothState& st, const Knife& knife, bool rest_s
     ex.stamp(kCutBegin);
     const InnerSegments inner = knife_inner_segments(knife);
     const KnifeArrays k = upload_knife(ex, knife, inner);
-    SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q, k.segment_boxes);
-    segs.graze = kAlongBoundary * cp.mean_edge;  // the reach within which a knife runs along a boundary
+    const SegmentsView segs = knife_segments_view(knife, inner, k.p, k.q, k.segment_boxes, cp.mean_edge);
     Crossings c = find_crossings(ex, st, knife, k, segs, rest_space, cp, slide);
     ex.stamp(kCutInfo);
     // the new sizes and the faces cut (the count a cut reports), in one read

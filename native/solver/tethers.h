@@ -37,23 +37,50 @@ struct Tethers {
 
 namespace tethers_detail {
 
+// Lengths are never negative, so their float bits order as they do: an
+// atomic minimum of the bits is one of the lengths.
+TC_HD TC_INLINE uint32_t length_bits(float l) {
+    uint32_t b;
+    std::memcpy(&b, &l, sizeof b);
+    return b;
+}
+TC_HD TC_INLINE float bits_length(uint32_t b) {
+    float l;
+    std::memcpy(&l, &b, sizeof l);
+    return l;
+}
+
+
 // Rest length of each face's edge from corner k to corners k + 1 and k + 2,
-// as heat has shrunk it (the mean of its ends' factors): #F by 6.
+// as heat has shrunk it (the mean of its ends' factors): #F by 6; and the
+// longest of them (its float bits, for relax's buckets).
+struct CornerLengths {
+    Array<float> length;
+    Array<uint32_t> longest;
+};
 template <class Ex>
-Array<float> corner_lengths(Ex& ex, const ClothState& st) {
-    Array<float> corner_len(ex.memory(), 6 * size_t(st.face_count));
+CornerLengths corner_lengths(Ex& ex, const ClothState& st) {
+    CornerLengths c;
+    c.length = Array<float>(ex.memory(), 6 * size_t(st.face_count));
+    c.longest = Array<uint32_t>(ex.memory(), 1);
+    c.longest.set_zero();
     const vec3* X = st.rest.data();
     const uint32_t* faces = st.faces.data();
     const float* S = st.shrink.data();
-    float* cl = corner_len.data();
+    float* cl = c.length.data();
+    uint32_t* longest = c.longest.data();
     ex.for_each(st.face_count, [=] TC_HD(uint32_t f) {
+        float m = 0.0f;
         for (uint32_t k = 0; k < 3; ++k)
             for (uint32_t j = 1; j < 3; ++j) {
                 const uint32_t a = faces[3 * f + k], b = faces[3 * f + (k + j) % 3];
-                cl[6 * f + 2 * k + (j - 1)] = length(X[b] - X[a]) * (0.5f * (S[a] + S[b]));
+                const float l = length(X[b] - X[a]) * (0.5f * (S[a] + S[b]));
+                cl[6 * f + 2 * k + (j - 1)] = l;
+                m = maxf(m, l);
             }
+        atomic_max(longest, length_bits(m));
     });
-    return corner_len;
+    return c;
 }
 
 // What one sweep of relax reads and writes, by value (passed to kernels).
@@ -72,19 +99,6 @@ struct RelaxView {
     uint32_t* deferred_flag;  // #V: on the deferred list
     uint32_t* steps;          // [0] the threshold, [1] the least deferred length (float bits), [2] the bucket width
 };
-
-// Lengths are never negative, so their float bits order as they do: an
-// atomic minimum of the bits is one of the lengths.
-TC_HD TC_INLINE uint32_t length_bits(float l) {
-    uint32_t b;
-    std::memcpy(&b, &l, sizeof b);
-    return b;
-}
-TC_HD TC_INLINE float bits_length(uint32_t b) {
-    float l;
-    std::memcpy(&l, &b, sizeof l);
-    return l;
-}
 
 // List entry k of this sweep: the least (length, anchor, parent) over its
 // neighbours' paths, one answer whatever the order; pinned vertices keep
@@ -234,7 +248,8 @@ constexpr float kBucketEdges = 4.0f;
 // the GPU) that reads the list's length itself: no launch and no host sync
 // a sweep (they were four launches a sweep and a sync every 16).
 template <class Ex>
-void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
+void relax(Ex& ex, const ClothState& st, const CornerLengths& corner, Tethers& t) {
+    const float* cl = corner.length.data();
     Memory& mem = ex.memory();
     const uint32_t V = st.vertex_count;
     Array<uint32_t> list_a(mem, V), list_b(mem, V), listed(mem, V), counts(mem, 4), new_anchor(mem, V),
@@ -254,21 +269,16 @@ void relax(Ex& ex, const ClothState& st, const float* cl, Tethers& t) {
     {
         uint32_t* count = w.count;
         uint32_t* step = w.steps;
+        const uint32_t* longest = corner.longest.data();
+        const float width = kBucketEdges;
         ex.for_each(V, [=] TC_HD(uint32_t v) {
             list[v] = v;
             if (v == 0) {
                 for (uint32_t i = 0; i < 4; ++i) count[i] = i == 0 ? V : 0u;
                 step[0] = 0u;           // a threshold of 0: the first sweep defers every improvement
                 step[1] = 0x7f800000u;  // +inf
-                step[2] = 0u;
+                step[2] = length_bits(width * bits_length(*longest));
             }
-        });
-        const uint32_t F = st.face_count;
-        const float width = kBucketEdges;
-        ex.for_each(F, [=] TC_HD(uint32_t f) {
-            float m = 0.0f;
-            for (uint32_t i = 0; i < 6; ++i) m = maxf(m, cl[6 * f + i]);
-            atomic_max(&step[2], length_bits(width * m));
         });
     }
     ex.for_each(V, [=] TC_HD(uint32_t k) { relax_propose(w, list, k); });
@@ -328,8 +338,8 @@ Tethers build_tethers(Ex& ex, const ClothState& st) {
         l0[v] = 0.0f;
         p0[v] = pinned[v] ? v : kNone;
     });
-    const Array<float> cl = tethers_detail::corner_lengths(ex, st);
-    tethers_detail::relax(ex, st, cl.data(), t);
+    const tethers_detail::CornerLengths cl = tethers_detail::corner_lengths(ex, st);
+    tethers_detail::relax(ex, st, cl, t);
     return t;
 }
 
@@ -347,8 +357,8 @@ Tethers repair_tethers(Ex& ex, const ClothState& st, const Tethers& old, uint32_
     const uint32_t V = st.vertex_count;
     Tethers t = tethers_detail::allocate(mem, V);
     if (V == 0) return t;
-    const Array<float> cla = tethers_detail::corner_lengths(ex, st);
-    const float* cl = cla.data();
+    const tethers_detail::CornerLengths cla = tethers_detail::corner_lengths(ex, st);
+    const float* cl = cla.length.data();
     const uint32_t* faces = st.faces.data();
     const uint32_t* coff = st.topo.corner_offsets.data();
     const uint32_t* corners = st.topo.corners.data();
@@ -410,7 +420,7 @@ Tethers repair_tethers(Ex& ex, const ClothState& st, const Tethers& old, uint32_
         p0[v] = keep ? op[v] : (pinned[v] ? v : kNone);
     });
     // the first sweep looks everywhere: a flip may have made a shorter path
-    tethers_detail::relax(ex, st, cl, t);
+    tethers_detail::relax(ex, st, cla, t);
     return t;
 }
 
